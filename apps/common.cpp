@@ -1,0 +1,102 @@
+#include "apps/common.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <unistd.h>
+
+#include "scene/error.h"
+
+#ifndef PG_GIT_HASH
+#define PG_GIT_HASH "unknown"
+#endif
+
+namespace pg::apps {
+
+std::vector<robot::Action> ReadActionCsv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) Fail(path, "cannot open action file");
+  std::vector<robot::Action> out;
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    size_t first = line.find_first_not_of(" \t");
+    if (first == std::string::npos || line[first] == '#') continue;
+    const std::string where = path + ":" + std::to_string(n);
+    robot::Action a{};
+    int col = 0;
+    size_t pos = 0;
+    while (true) {
+      size_t comma = line.find(',', pos);
+      std::string field = line.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+      const size_t b = field.find_first_not_of(" \t"), e = field.find_last_not_of(" \t");
+      field = b == std::string::npos ? "" : field.substr(b, e - b + 1);
+      if (col >= robot::kActionDim)
+        Fail(where, "expected " + std::to_string(robot::kActionDim) + " columns, got more");
+      char* end = nullptr;
+      const double v = std::strtod(field.c_str(), &end);
+      if (field.empty() || end != field.c_str() + field.size())
+        Fail(where, "column " + std::to_string(col + 1) + " (" + robot::kActionNames[col] + "): '" + field + "' is not a number");
+      if (!std::isfinite(v))
+        Fail(where, "column " + std::to_string(col + 1) + " (" + robot::kActionNames[col] + "): " + field + " is not finite");
+      a[col++] = v;
+      if (comma == std::string::npos) break;
+      pos = comma + 1;
+    }
+    if (col != robot::kActionDim)
+      Fail(where, "expected " + std::to_string(robot::kActionDim) + " columns, got " + std::to_string(col));
+    out.push_back(a);
+  }
+  if (in.bad()) Fail(path, "read error");
+  return out;
+}
+
+int Main(const char* app, int (*body)(int, char**), int argc, char** argv) {
+  try {
+    return body(argc, argv);
+  } catch (const Error& e) {
+    std::fprintf(stderr, "%s: error: %s\n", app, e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: error: %s\n", app, e.what());
+    return 2;
+  }
+}
+
+Progress::Progress(std::string label, int64_t total, const char* unit)
+    : label_(std::move(label)), total_(total), unit_(unit), tty_(isatty(2)) {
+  start_ = last_ = std::chrono::steady_clock::now();
+}
+
+void Progress::Update(int64_t done) {
+  const auto now = std::chrono::steady_clock::now();
+  const double since = std::chrono::duration<double>(now - last_).count();
+  if (since < (tty_ ? 0.2 : 5.0) && done < total_) return;
+  last_ = now;
+  const double el = std::chrono::duration<double>(now - start_).count();
+  const double rate = el > 0 ? done / el : 0;
+  const double eta = rate > 0 ? (total_ - done) / rate : 0;
+  const double frac = total_ > 0 ? double(done) / total_ : 1;
+  if (tty_) {
+    const int w = 30, fill = static_cast<int>(frac * w);
+    std::fprintf(stderr, "\r%s [%s%s] %3.0f%% %.0f %s/s ETA %.0fs ", label_.c_str(), std::string(fill, '#').c_str(),
+                 std::string(w - fill, '.').c_str(), 100 * frac, rate, unit_, eta);
+  } else {
+    std::fprintf(stderr, "%s: %lld/%lld %s (%.0f%%), %.0f %s/s, ETA %.0fs\n", label_.c_str(), (long long)done,
+                 (long long)total_, unit_, 100 * frac, rate, unit_, eta);
+  }
+  std::fflush(stderr);
+}
+
+void Progress::Finish() {
+  if (finished_) return;
+  finished_ = true;
+  if (tty_) std::fprintf(stderr, "\n");
+}
+
+std::string GitHash() { return PG_GIT_HASH; }
+
+}  // namespace pg::apps

@@ -1,0 +1,40 @@
+// Shared pieces of the command-line apps: action files, progress reporting, run metadata.
+#pragma once
+
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "robot/control.h"
+
+namespace pg::apps {
+
+// Reads an action CSV: one control step per line, kActionDim comma-separated numbers, lines
+// starting with '#' (and blank lines) ignored. Throws pg::Error "FILE:LINE: what".
+std::vector<robot::Action> ReadActionCsv(const std::string& path);
+
+// Runs `body` and turns pg::Error (and other exceptions) into one line on stderr + exit code 2.
+int Main(const char* app, int (*body)(int, char**), int argc, char** argv);
+
+// Progress on stderr: a bar with rate and ETA on a terminal, a plain line every few seconds
+// otherwise.
+class Progress {
+ public:
+  Progress(std::string label, int64_t total, const char* unit = "steps");
+  void Update(int64_t done);
+  void Finish();
+
+ private:
+  std::string label_;
+  int64_t total_;
+  const char* unit_;
+  bool tty_;
+  std::chrono::steady_clock::time_point start_, last_;
+  bool finished_ = false;
+};
+
+// The git commit the binary was built from ("unknown" outside a checkout).
+std::string GitHash();
+
+}  // namespace pg::apps

@@ -1,0 +1,132 @@
+// pg-sim: deterministic replay of an action file or a built-in script.
+#include <cstdio>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "apps/common.h"
+#include "physics/world.h"
+#include "robot/script.h"
+#include "scene/error.h"
+#include "scene/hash.h"
+
+namespace pg {
+namespace {
+
+struct Options {
+  std::string scene = scene::DefaultScenePath();
+  std::string actions;
+  std::string script;
+  uint64_t seed = 0;
+  double perturb_ee = 0;
+  int64_t steps = -1;
+  int64_t hash_every = 0;
+  bool print_obs = false;
+  int64_t check_restore = -1;
+};
+
+void PrintObs(const robot::Controller& c, const physics::State& s, int64_t step) {
+  const robot::Observation o = c.Observe(s);
+  std::printf("%lld", static_cast<long long>(step));
+  for (double v : o) std::printf(",%.9g", v);
+  std::printf("\n");
+}
+
+// Runs actions[from, to) on `world`; returns the final state hash.
+uint64_t Run(const robot::Controller& c, physics::World* world, const std::vector<robot::Action>& actions,
+             int64_t from, int64_t to, const Options& opt, bool report) {
+  apps::Progress progress("pg-sim", to - from);
+  for (int64_t t = from; t < to; ++t) {
+    c.Step(world, actions[t]);
+    if (report && opt.print_obs) PrintObs(c, world->GetState(), t + 1);
+    if (report && opt.hash_every > 0 && (t + 1) % opt.hash_every == 0)
+      std::printf("step %lld state-hash: %s\n", static_cast<long long>(t + 1),
+                  HexDigest(physics::Hash(world->GetState())).c_str());
+    if (!opt.print_obs && opt.hash_every == 0) progress.Update(t + 1 - from);
+  }
+  progress.Finish();
+  return physics::Hash(world->GetState());
+}
+
+int SimMain(int argc, char** argv) {
+  Options opt;
+  CLI::App app{"pg-sim: deterministic replay of an action file or a built-in script in the Playground.\n"
+               "Without --actions or --script it runs the built-in 'tour' script (door, drawer,\n"
+               "buttons, grasp and lift). The last line printed is 'state-hash: <16 hex digits>'."};
+  app.add_option("--scene", opt.scene, "Scene file")->capture_default_str();
+  auto* actions = app.add_option("--actions", opt.actions, "Action CSV: one control step per line, 8 numbers "
+                                 "(ee x y z, roll pitch yaw, finger left right); '#' lines ignored");
+  auto* script = app.add_option("--script", opt.script, "Built-in script: tour, door, drawer, buttons, grasp");
+  actions->excludes(script);
+  app.add_option("--seed", opt.seed, "Seed of the initial-state randomness")->capture_default_str();
+  app.add_option("--perturb-ee", opt.perturb_ee, "Move the initial end effector by this many metres in a "
+                 "seeded random direction")->capture_default_str()->check(CLI::Range(0.0, 1.0));
+  app.add_option("--steps", opt.steps, "Run at most this many control steps (default: all)");
+  app.add_option("--hash-every", opt.hash_every, "Also print 'step <n> state-hash: <hex>' every K control steps")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  app.add_flag("--print-obs", opt.print_obs, "Print the 19-d observation after every control step (CSV)");
+  app.add_option("--check-restore", opt.check_restore, "Snapshot at control step K, run to the end, restore "
+                 "(in place and into a fresh world), run again; exit 1 unless all endings are bit-identical")
+      ->check(CLI::NonNegativeNumber);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+
+  auto model = scene::LoadModel(opt.scene);
+  robot::Controller controller(model);
+  Rng rng(opt.seed);
+  const physics::State initial = controller.InitialState(opt.perturb_ee, rng);
+  std::vector<robot::Action> seq;
+  if (!opt.actions.empty()) {
+    seq = apps::ReadActionCsv(opt.actions);
+    if (seq.empty()) Fail(opt.actions, "no actions");
+  } else {
+    seq = robot::Interpolate(controller.HoldAction(initial), robot::Script(opt.script.empty() ? "tour" : opt.script),
+                             model->control_hz);
+  }
+  int64_t n = static_cast<int64_t>(seq.size());
+  if (opt.steps >= 0 && opt.steps < n) n = opt.steps;
+
+  physics::World world(model);
+  world.SetState(initial);
+  if (opt.print_obs) {
+    std::printf("# step");
+    for (const char* name : robot::kObsNames) std::printf(",%s", name);
+    std::printf("\n");
+    PrintObs(controller, initial, 0);
+  }
+
+  if (opt.check_restore < 0) {
+    const uint64_t h = Run(controller, &world, seq, 0, n, opt, true);
+    const physics::State end = world.GetState();
+    if (end.actions_clipped > 0)
+      std::fprintf(stderr, "pg-sim: %lld of %lld actions were clipped to the action bounds\n",
+                   static_cast<long long>(end.actions_clipped), static_cast<long long>(n));
+    std::printf("state-hash: %s\n", HexDigest(h).c_str());
+    return 0;
+  }
+
+  const int64_t k = std::min<int64_t>(opt.check_restore, n);
+  Run(controller, &world, seq, 0, k, opt, true);
+  const physics::State snap = world.GetState();
+  const uint64_t straight = Run(controller, &world, seq, k, n, opt, true);
+  world.SetState(snap);
+  const uint64_t in_place = Run(controller, &world, seq, k, n, opt, false);
+  physics::World fresh(model);
+  fresh.SetState(snap);
+  const uint64_t into_fresh = Run(controller, &fresh, seq, k, n, opt, false);
+  std::printf("check-restore at step %lld: straight %s, restored in place %s, restored into a fresh world %s\n",
+              static_cast<long long>(k), HexDigest(straight).c_str(), HexDigest(in_place).c_str(),
+              HexDigest(into_fresh).c_str());
+  const bool ok = straight == in_place && straight == into_fresh;
+  std::printf("%s\n", ok ? "restore: bit-identical" : "restore: MISMATCH");
+  std::printf("state-hash: %s\n", HexDigest(straight).c_str());
+  return ok ? 0 : 1;
+}
+
+}  // namespace
+}  // namespace pg
+
+int main(int argc, char** argv) { return pg::apps::Main("pg-sim", pg::SimMain, argc, argv); }

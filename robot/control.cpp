@@ -1,0 +1,144 @@
+#include "robot/control.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "scene/error.h"
+
+namespace pg::robot {
+
+const std::array<const char*, kActionDim> kActionNames = {
+    "ee_x", "ee_y", "ee_z", "ee_roll", "ee_pitch", "ee_yaw", "finger_left", "finger_right"};
+
+const std::array<const char*, kObsDim> kObsNames = {
+    "ee_x", "ee_y", "ee_z", "ee_roll", "ee_pitch", "ee_yaw", "finger_left", "finger_right",
+    "block_x", "block_y", "block_z", "block_roll", "block_pitch", "block_yaw",
+    "door", "drawer", "button_red", "button_green", "button_blue"};
+
+const ActionBounds& Bounds() {
+  static const ActionBounds b{
+      {-0.75, -0.60, 0.25, -M_PI / 2, -M_PI / 2, -M_PI, 0.0, 0.0},
+      {0.60, 0.35, 1.10, M_PI / 2, M_PI / 2, M_PI, 0.045, 0.045}};
+  return b;
+}
+
+std::string FormatAction(const Action& a) {
+  std::ostringstream s;
+  s.precision(6);
+  for (int i = 0; i < kActionDim; ++i) s << (i ? "," : "") << a[i];
+  return s.str();
+}
+
+Controller::Controller(std::shared_ptr<const scene::Model> model) : model_(std::move(model)), arm_(*model_) {
+  const scene::Model& m = *model_;
+  block_ = m.FreeIndex("block");
+  block_body_ = m.FindBody("block");
+  if (block_ < 0) Fail(m.scene_file, "the observation needs a free body named 'block'");
+  const char* obs[2] = {"door", "drawer"};
+  for (int k = 0; k < 2; ++k) {
+    bool found = false;
+    for (const auto& o : m.observed)
+      if (o.name == obs[k]) {
+        const scene::Link& l = m.link(o.joint);
+        observed_dof_[k] = l.dof;
+        observed_travel_[k] = l.upper - l.lower;
+        found = true;
+      }
+    if (!found) Fail(m.scene_file, std::string("the observation needs an 'observe ") + obs[k] + "' line");
+  }
+  const char* colors[3] = {"red", "green", "blue"};
+  for (int k = 0; k < 3; ++k) {
+    bool found = false;
+    for (size_t b = 0; b < m.buttons.size(); ++b)
+      if (m.buttons[b].name == colors[k]) {
+        const scene::Link& l = m.link(m.buttons[b].joint);
+        button_[k] = static_cast<int>(b);
+        button_dof_[k] = l.dof;
+        button_travel_[k] = l.upper - l.lower;
+        found = true;
+      }
+    if (!found) Fail(m.scene_file, std::string("the observation needs a button named '") + colors[k] + "'");
+  }
+}
+
+void Controller::Apply(physics::World* world, const Action& action) const {
+  const ActionBounds& b = Bounds();
+  Action a = action;
+  bool clipped = false;
+  for (int i = 0; i < kActionDim; ++i) {
+    if (!std::isfinite(a[i])) Fail("action", std::string(kActionNames[i]) + " is not finite");
+    if (a[i] < b.lo[i]) a[i] = b.lo[i], clipped = true;
+    if (a[i] > b.hi[i]) a[i] = b.hi[i], clipped = true;
+  }
+  if (clipped) ++world->actions_clipped();
+  Eigen::Isometry3d target = Eigen::Isometry3d::Identity();
+  target.translation() = Eigen::Vector3d(a[0], a[1], a[2]);
+  target.linear() = MatrixFromEuler(Eigen::Vector3d(a[3], a[4], a[5])) * GripperReference();
+  Eigen::VectorXd seed(arm_.dofs());
+  for (int j = 0; j < arm_.dofs(); ++j) seed[j] = world->motor_target(arm_.motor_index()[j]);
+  const IkResult ik = arm_.Solve(target, seed);
+  for (int j = 0; j < arm_.dofs(); ++j) world->SetMotorTarget(arm_.motor_index()[j], ik.q[j]);
+  for (int k = 0; k < 2; ++k) world->SetMotorTarget(arm_.finger_motor()[k], a[6 + k]);
+}
+
+void Controller::Step(physics::World* world, const Action& action) const {
+  Apply(world, action);
+  for (int i = 0; i < model_->substeps; ++i) world->Step();
+}
+
+Observation Controller::Observe(const physics::State& s) const {
+  Observation o{};
+  Eigen::VectorXd q(arm_.dofs());
+  for (int j = 0; j < arm_.dofs(); ++j) q[j] = s.q[arm_.dof_index()[j]];
+  const Eigen::Isometry3d tcp = arm_.Tcp(q);
+  const Eigen::Vector3d e = EulerFromMatrix(tcp.linear() * GripperReference().transpose());
+  for (int i = 0; i < 3; ++i) o[i] = tcp.translation()[i], o[3 + i] = e[i];
+  o[6] = s.q[arm_.finger_dof()[0]];
+  o[7] = s.q[arm_.finger_dof()[1]];
+  const auto& com = s.rigid[block_].com;
+  Eigen::Isometry3d x = Eigen::Isometry3d::Identity();
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) x.linear()(i, j) = com.basis[i * 3 + j];
+    x.translation()[i] = com.origin[i];
+  }
+  x = x * model_->bodies[block_body_].links[0].inertial_origin.inverse();
+  const Eigen::Vector3d be = EulerFromMatrix(x.linear());
+  for (int i = 0; i < 3; ++i) o[8 + i] = x.translation()[i], o[11 + i] = be[i];
+  for (int k = 0; k < 2; ++k) o[14 + k] = s.q[observed_dof_[k]] / observed_travel_[k];
+  for (int k = 0; k < 3; ++k) o[16 + k] = s.q[button_dof_[k]] / button_travel_[k];
+  return o;
+}
+
+Action Controller::HoldAction(const physics::State& s) const {
+  Eigen::VectorXd q(arm_.dofs());
+  for (int j = 0; j < arm_.dofs(); ++j) q[j] = s.motor_target[arm_.motor_index()[j]];
+  const Eigen::Isometry3d tcp = arm_.Tcp(q);
+  const Eigen::Vector3d e = EulerFromMatrix(tcp.linear() * GripperReference().transpose());
+  Action a{};
+  for (int i = 0; i < 3; ++i) a[i] = tcp.translation()[i], a[3 + i] = e[i];
+  a[6] = s.motor_target[arm_.finger_motor()[0]];
+  a[7] = s.motor_target[arm_.finger_motor()[1]];
+  return a;
+}
+
+physics::State Controller::InitialState(double perturb_m, Rng& rng) const {
+  if (!std::isfinite(perturb_m) || perturb_m < 0) Fail("perturb-ee", "must be a finite distance >= 0");
+  physics::State s = physics::InitialState(*model_);
+  if (perturb_m == 0) return s;
+  Eigen::Vector3d dir;
+  do dir = Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal());
+  while (dir.norm() < 1e-9);
+  dir.normalize();
+  Eigen::Isometry3d target = arm_.Tcp(arm_.home());
+  target.translation() += perturb_m * dir;
+  IkOptions o;
+  o.max_iterations = 400;
+  const IkResult ik = arm_.Solve(target, arm_.home(), o);
+  for (int j = 0; j < arm_.dofs(); ++j) {
+    s.q[arm_.dof_index()[j]] = ik.q[j];
+    s.motor_target[arm_.motor_index()[j]] = ik.q[j];
+  }
+  return s;
+}
+
+}  // namespace pg::robot

@@ -1,0 +1,71 @@
+// The paper's action and observation spaces over a physics::World.
+//
+// Action (8): absolute end-effector command — position (3, m, world), orientation (3, rad, Euler
+// angles relative to the top-down reference, see arm.h), finger positions (2, m, 0 = closed).
+// Observation (19): end-effector position (3) and orientation (3, same convention), finger
+// positions (2), block position (3) and world Euler angles (3, R = Rz Ry Rx), door and drawer open
+// amounts and red, green, blue button pressed amounts (5, each in [0, 1]).
+#pragma once
+
+#include <array>
+#include <string>
+
+#include "physics/world.h"
+#include "robot/arm.h"
+
+namespace pg::robot {
+
+constexpr int kActionDim = 8;
+constexpr int kObsDim = 19;
+using Action = std::array<double, kActionDim>;
+using Observation = std::array<double, kObsDim>;
+
+extern const std::array<const char*, kActionDim> kActionNames;
+extern const std::array<const char*, kObsDim> kObsNames;
+
+// Documented action bounds: actions outside are clipped (and counted in State::actions_clipped).
+struct ActionBounds {
+  Action lo, hi;
+};
+const ActionBounds& Bounds();
+
+class Controller {
+ public:
+  // Throws pg::Error if the Model lacks what the spaces need (a free body "block", three buttons
+  // named red, green, blue, observed "door" and "drawer").
+  explicit Controller(std::shared_ptr<const scene::Model> model);
+
+  const Arm& arm() const { return arm_; }
+  const scene::Model& model() const { return *model_; }
+
+  // Validates the action (throws pg::Error naming the first non-finite element), clips it to
+  // Bounds(), solves IK from the previous arm targets and sets the motor targets.
+  void Apply(physics::World* world, const Action& action) const;
+  // Apply, then Model::substeps physics steps.
+  void Step(physics::World* world, const Action& action) const;
+
+  // Observation as a pure function of the state (forward kinematics over the Model).
+  Observation Observe(const physics::State& s) const;
+  // The action that holds the current motor targets (end-effector pose of the arm targets).
+  Action HoldAction(const physics::State& s) const;
+
+  // InitialState with the end effector moved by `perturb_m` metres in a uniformly random
+  // direction drawn from `rng` (the paper's robustness perturbation). perturb_m = 0 leaves it.
+  physics::State InitialState(double perturb_m, Rng& rng) const;
+
+ private:
+  std::shared_ptr<const scene::Model> model_;
+  Arm arm_;
+  int block_ = -1;                     // free index of the block
+  int block_body_ = -1;
+  std::array<int, 2> observed_dof_{};  // door, drawer
+  std::array<double, 2> observed_travel_{};
+  std::array<int, 3> button_{};        // Model::buttons index of red, green, blue
+  std::array<int, 3> button_dof_{};
+  std::array<double, 3> button_travel_{};
+};
+
+// "x,y,z" helpers for messages.
+std::string FormatAction(const Action& a);
+
+}  // namespace pg::robot
