@@ -314,7 +314,7 @@ def desk_urdf():
     # sliding door: closed covers the left compartment, opens towards +x
     door_c = (-0.245, 0.0825, (DESK_TOP_Z + 0.005 + CAB_TOP_Z - 0.005) / 2)
     door_size = (0.46, 0.015, CAB_TOP_Z - DESK_TOP_Z - 0.01)
-    s += link("door", inertial(1.0, (0, 0, 0), box_inertia(1.0, door_size))
+    s += link("door", inertial(2.0, (0, 0, 0), box_inertia(2.0, door_size))
               + visual(("box", door_size), (0, 0, 0), "door") + collision(("box", door_size), (0, 0, 0)))
     s += joint("door_joint", "prismatic", "desk", "door", door_c, (1, 0, 0), (0.0, DOOR_TRAVEL, 50, 1.0))
     knob_size, knob_c = box_from_bounds((-0.01, 0.01), (0.035, 0.075), (0.66, 0.80))
@@ -337,7 +337,7 @@ def desk_urdf():
     }
     for name, bounds in parts.items():
         size, c = box_from_bounds(*bounds)
-        m = 1.0 if name == "drawer" else 0.2
+        m = 1.5 if name == "drawer" else 0.2
         mat = "metal" if ("handle" in name or "post" in name) else "drawer"
         s += link(name, inertial(m, c, box_inertia(m, size))
                   + visual(("box", size), c, mat) + collision(("box", size), c))
@@ -355,10 +355,10 @@ def desk_urdf():
         s += link(hname, inertial(0.1, hc, box_inertia(0.1, hs)) + visual(("box", hs), hc, "housing"))
         s += joint(hname + "_fix", "fixed", "desk", hname, (0, 0, 0))
         name = "button_" + color
-        s += link(name, inertial(0.02, (0, 0, cap[2] / 2), box_inertia(0.02, cap))
+        s += link(name, inertial(0.1, (0, 0, cap[2] / 2), box_inertia(0.1, cap))
                   + visual(("mesh", "meshes/button_cap.obj"), (0, 0, 0), "button_" + color)
                   + collision(("box", cap), (0, 0, cap[2] / 2)))
-        s += joint(name + "_joint", "prismatic", "desk", name, (bx, BUTTON_Y, SHELF_Z + 0.015), (0, 0, -1),
+        s += joint(name + "_joint", "prismatic", "desk", name, (bx, BUTTON_Y, SHELF_Z + BUTTON_TRAVEL + 0.001), (0, 0, -1),
                    (0.0, BUTTON_TRAVEL, 20, 0.5))
         lname = "lamp_" + color
         ls, lc = box_from_bounds((bx - 0.02, bx + 0.02), (0.27, 0.28), (0.855, 0.895))

@@ -121,6 +121,18 @@ class DeterministicIslandManager : public btSimulationIslandManager {
   btManifoldArray manifolds_;
 };
 
+// Links of one body never collide with each other (self-collision off), including the body's
+// welded parts: a desk's door does not touch the desk, the arm does not touch its pedestal.
+struct SameBodyFilter : public btOverlapFilterCallback {
+  bool needBroadphaseCollision(btBroadphaseProxy* p0, btBroadphaseProxy* p1) const override {
+    if (!(p0->m_collisionFilterGroup & p1->m_collisionFilterMask) || !(p1->m_collisionFilterGroup & p0->m_collisionFilterMask))
+      return false;
+    const auto* a = static_cast<const btCollisionObject*>(p0->m_clientObject);
+    const auto* b = static_cast<const btCollisionObject*>(p1->m_clientObject);
+    return a->getUserIndex2() != b->getUserIndex2();
+  }
+};
+
 class DeterministicWorld : public btMultiBodyDynamicsWorld {
  public:
   DeterministicWorld(btDispatcher* d, btBroadphaseInterface* b, btMultiBodyConstraintSolver* s,
@@ -148,6 +160,7 @@ struct World::Impl {
   std::unique_ptr<btDbvtBroadphase> broadphase;
   std::unique_ptr<btMultiBodyConstraintSolver> solver;
   std::unique_ptr<DeterministicWorld> world;
+  SameBodyFilter filter;
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
   std::vector<std::unique_ptr<btCollisionObject>> objects;  // statics, rigid bodies, link colliders
   std::vector<std::unique_ptr<btMultiBody>> multibodies;
@@ -155,10 +168,10 @@ struct World::Impl {
   std::vector<btMultiBodyJointMotor*> motors;   // per Model::motors
   std::vector<btMultiBodyJointMotor*> friction;  // per Model::frictions
 
-  // Per body: its multibody (kFixed with moving links) or rigid body (kFree).
-  std::vector<btMultiBody*> body_mb;
+  // Per body: its rigid body (kFree).
   std::vector<btRigidBody*> body_rigid;
-  // Per body, per link: index of the link in its multibody (-1: welded to the world).
+  // Per body, per link: its multibody and its index there (nullptr / -1: welded to the world).
+  std::vector<std::vector<btMultiBody*>> link_mb;
   std::vector<std::vector<int>> mb_link;
   // Per dof: where it lives.
   struct Dof {
@@ -207,17 +220,18 @@ struct World::Impl {
     return shapes.back().get();
   }
 
-  void AddStatic(const scene::Link& l, const Eigen::Isometry3d& frame) {
+  void AddStatic(int body, const scene::Link& l, const Eigen::Isometry3d& frame) {
     for (const auto& c : l.collisions) {
       btCollisionShape* shape = MakeShape(c.shape, Eigen::Isometry3d::Identity());
       btRigidBody::btRigidBodyConstructionInfo info(0.0, nullptr, shape);
       info.m_startWorldTransform = ToBt(frame * c.origin);
-      auto body = std::make_unique<btRigidBody>(info);
-      ApplyMaterial(l.material, body.get());
-      body->setUserIndex(static_cast<int>(objects.size()));
-      world->addRigidBody(body.get(), btBroadphaseProxy::StaticFilter,
+      auto rb = std::make_unique<btRigidBody>(info);
+      ApplyMaterial(l.material, rb.get());
+      rb->setUserIndex(static_cast<int>(objects.size()));
+      rb->setUserIndex2(body);
+      world->addRigidBody(rb.get(), btBroadphaseProxy::StaticFilter,
                           btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter);
-      objects.push_back(std::move(body));
+      objects.push_back(std::move(rb));
     }
   }
 };
@@ -266,13 +280,14 @@ World::World(std::shared_ptr<const Model> model) : model_(std::move(model)), imp
   I.solver = std::make_unique<btMultiBodyConstraintSolver>();
   I.world = std::make_unique<DeterministicWorld>(I.dispatcher.get(), I.broadphase.get(), I.solver.get(), I.config.get());
   btMultiBodyDynamicsWorld& w = *I.world;
+  w.getPairCache()->setOverlapFilterCallback(&I.filter);
   w.setGravity(btVector3(m.gravity.x(), m.gravity.y(), m.gravity.z()));
   w.getDispatchInfo().m_deterministicOverlappingPairs = true;
   w.getSolverInfo().m_numIterations = m.solver_iterations;
   w.getSolverInfo().m_solverMode &= ~SOLVER_RANDMIZE_ORDER;
 
-  I.body_mb.assign(m.bodies.size(), nullptr);
   I.body_rigid.assign(m.bodies.size(), nullptr);
+  I.link_mb.resize(m.bodies.size());
   I.mb_link.resize(m.bodies.size());
   I.dofs.resize(m.num_dofs);
   for (size_t bi = 0; bi < m.bodies.size(); ++bi) {
@@ -281,6 +296,7 @@ World::World(std::shared_ptr<const Model> model) : model_(std::move(model)), imp
     std::vector<double> zeros(std::max(1, m.num_dofs), 0.0);
     scene::BodyLinkFrames(body, Eigen::Isometry3d::Identity(), zeros.data(), &frames);
     I.mb_link[bi].assign(body.links.size(), -1);
+    I.link_mb[bi].assign(body.links.size(), nullptr);
 
     if (body.kind == BodyKind::kFree) {
       const scene::Link& l = body.links[0];
@@ -293,6 +309,7 @@ World::World(std::shared_ptr<const Model> model) : model_(std::move(model)), imp
       ApplyMaterial(l.material, rb.get());
       rb->setActivationState(DISABLE_DEACTIVATION);
       rb->setUserIndex(static_cast<int>(I.objects.size()));
+      rb->setUserIndex2(static_cast<int>(bi));
       w.addRigidBody(rb.get());
       I.body_rigid[bi] = rb.get();
       I.free.push_back(rb.get());
@@ -302,80 +319,90 @@ World::World(std::shared_ptr<const Model> model) : model_(std::move(model)), imp
 
     // Welded links become static collision objects.
     for (const auto& l : body.links)
-      if (l.world_fixed) I.AddStatic(l, body.pose * frames[&l - &body.links[0]]);
+      if (l.world_fixed) I.AddStatic(static_cast<int>(bi), l, body.pose * frames[&l - &body.links[0]]);
     if (body.kind == BodyKind::kStatic) continue;
 
-    // The moving links form one multibody with a fixed base at the root link frame.
-    std::vector<int> moving;
-    for (size_t li = 0; li < body.links.size(); ++li)
-      if (!body.links[li].world_fixed) {
-        I.mb_link[bi][li] = static_cast<int>(moving.size());
-        moving.push_back(static_cast<int>(li));
+    // Every tree of moving links hanging off the welded part becomes its own multibody with a
+    // fixed base (so that a contact on the door does not involve the drawer's joints).
+    for (size_t root = 0; root < body.links.size(); ++root) {
+      const scene::Link& rl = body.links[root];
+      if (rl.world_fixed || !body.links[rl.parent].world_fixed) continue;
+      std::vector<int> moving;  // the tree below `root`, parents before children
+      for (size_t li = root; li < body.links.size(); ++li) {
+        const scene::Link& l = body.links[li];
+        if (li == root || (l.parent >= 0 && I.mb_link[bi][l.parent] >= 0 && I.link_mb[bi][l.parent] == nullptr)) {
+          I.mb_link[bi][li] = static_cast<int>(moving.size());
+          moving.push_back(static_cast<int>(li));
+        }
       }
-    if (moving.empty()) continue;
-    auto mb = std::make_unique<btMultiBody>(static_cast<int>(moving.size()), 0.0, btVector3(0, 0, 0), true, false);
-    mb->setBaseWorldTransform(ToBt(body.pose));
-    for (size_t k = 0; k < moving.size(); ++k) {
-      const scene::Link& l = body.links[moving[k]];
-      const scene::Link& parent = body.links[l.parent];
-      const int mb_parent = I.mb_link[bi][l.parent];
-      // Parent frame: the parent's centre-of-mass frame, or the base (root link) frame.
-      const Eigen::Isometry3d parent_to_joint = mb_parent >= 0
-          ? parent.inertial_origin.inverse() * l.joint_origin
-          : frames[l.parent] * l.joint_origin;
-      const btTransform offset_a = ToBt(parent_to_joint);
-      const btTransform offset_b = ToBt(l.inertial_origin.inverse());
-      const btQuaternion rot_parent_to_this = offset_b.getRotation() * offset_a.getRotation().inverse();
-      const btVector3 inertia(l.inertia_diag.x(), l.inertia_diag.y(), l.inertia_diag.z());
-      const btVector3 axis = quatRotate(offset_b.getRotation(), btVector3(l.axis.x(), l.axis.y(), l.axis.z()));
-      const int i = static_cast<int>(k);
-      switch (l.joint) {
-        case JointType::kRevolute:
-          mb->setupRevolute(i, l.mass, inertia, mb_parent, rot_parent_to_this, axis, offset_a.getOrigin(), -offset_b.getOrigin(), true);
-          break;
-        case JointType::kPrismatic:
-          mb->setupPrismatic(i, l.mass, inertia, mb_parent, rot_parent_to_this, axis, offset_a.getOrigin(), -offset_b.getOrigin(), true);
-          break;
-        case JointType::kFixed:
-          mb->setupFixed(i, l.mass, inertia, mb_parent, rot_parent_to_this, offset_a.getOrigin(), -offset_b.getOrigin(), true);
-          break;
+      auto mb = std::make_unique<btMultiBody>(static_cast<int>(moving.size()), 0.0, btVector3(0, 0, 0), true, false);
+      const Eigen::Isometry3d base_in_root = frames[rl.parent];
+      mb->setBaseWorldTransform(ToBt(body.pose * base_in_root));
+      for (size_t k = 0; k < moving.size(); ++k) {
+        const scene::Link& l = body.links[moving[k]];
+        const scene::Link& parent = body.links[l.parent];
+        const int mb_parent = static_cast<int>(k) == 0 ? -1 : I.mb_link[bi][l.parent];
+        // Parent frame: the parent's centre-of-mass frame, or the base (the welded parent's frame).
+        const Eigen::Isometry3d parent_to_joint = mb_parent >= 0 ? parent.inertial_origin.inverse() * l.joint_origin : l.joint_origin;
+        const btTransform offset_a = ToBt(parent_to_joint);
+        const btTransform offset_b = ToBt(l.inertial_origin.inverse());
+        const btQuaternion rot_parent_to_this = offset_b.getRotation() * offset_a.getRotation().inverse();
+        const btVector3 inertia(l.inertia_diag.x(), l.inertia_diag.y(), l.inertia_diag.z());
+        const btVector3 axis = quatRotate(offset_b.getRotation(), btVector3(l.axis.x(), l.axis.y(), l.axis.z()));
+        const int i = static_cast<int>(k);
+        switch (l.joint) {
+          case JointType::kRevolute:
+            mb->setupRevolute(i, l.mass, inertia, mb_parent, rot_parent_to_this, axis, offset_a.getOrigin(), -offset_b.getOrigin(), true);
+            break;
+          case JointType::kPrismatic:
+            mb->setupPrismatic(i, l.mass, inertia, mb_parent, rot_parent_to_this, axis, offset_a.getOrigin(), -offset_b.getOrigin(), true);
+            break;
+          case JointType::kFixed:
+            mb->setupFixed(i, l.mass, inertia, mb_parent, rot_parent_to_this, offset_a.getOrigin(), -offset_b.getOrigin(), true);
+            break;
+        }
+        if (l.dof >= 0) I.dofs[l.dof] = {mb.get(), i};
       }
-      if (l.dof >= 0) I.dofs[l.dof] = {mb.get(), i};
+      for (int li : moving) I.link_mb[bi][li] = mb.get();
+      mb->finalizeMultiDof();
+      mb->setHasSelfCollision(false);
+      mb->setCanSleep(false);
+      mb->setLinearDamping(0.0);
+      mb->setAngularDamping(0.0);
+      mb->setUseGyroTerm(true);
+      w.addMultiBody(mb.get());
+      for (size_t k = 0; k < moving.size(); ++k) {
+        const scene::Link& l = body.links[moving[k]];
+        if (l.collisions.empty()) continue;
+        btCollisionShape* shape = I.MakeShape(l.collisions[0].shape, l.inertial_origin.inverse() * l.collisions[0].origin);
+        auto col = std::make_unique<btMultiBodyLinkCollider>(mb.get(), static_cast<int>(k));
+        col->setCollisionShape(shape);
+        ApplyMaterial(l.material, col.get());
+        col->setActivationState(DISABLE_DEACTIVATION);
+        col->setUserIndex(static_cast<int>(I.objects.size()));
+        col->setUserIndex2(static_cast<int>(bi));
+        w.addCollisionObject(col.get(), btBroadphaseProxy::DefaultFilter, btBroadphaseProxy::AllFilter);
+        mb->getLink(static_cast<int>(k)).m_collider = col.get();
+        I.objects.push_back(std::move(col));
+      }
+      // Joint limits for the passive joints. Motor-driven joints get targets inside their
+      // limits (IK clamps, action bounds) and need no limit rows, which are costly on the arm.
+      for (size_t k = 0; k < moving.size(); ++k) {
+        const scene::Link& l = body.links[moving[k]];
+        if (l.dof < 0) continue;
+        bool driven = false;
+        for (const auto& mo : m.motors) driven |= mo.joint.body == static_cast<int>(bi) && mo.joint.link == moving[k];
+        if (driven) continue;
+        auto lim = std::make_unique<btMultiBodyJointLimitConstraint>(mb.get(), static_cast<int>(k), l.lower, l.upper);
+        w.addMultiBodyConstraint(lim.get());
+        I.constraints.push_back(std::move(lim));
+      }
+      I.multibodies.push_back(std::move(mb));
     }
-    mb->finalizeMultiDof();
-    mb->setHasSelfCollision(false);
-    mb->setCanSleep(false);
-    mb->setLinearDamping(0.0);
-    mb->setAngularDamping(0.0);
-    mb->setUseGyroTerm(true);
-    w.addMultiBody(mb.get());
-    for (size_t k = 0; k < moving.size(); ++k) {
-      const scene::Link& l = body.links[moving[k]];
-      if (l.collisions.empty()) continue;
-      btCollisionShape* shape = I.MakeShape(l.collisions[0].shape, l.inertial_origin.inverse() * l.collisions[0].origin);
-      auto col = std::make_unique<btMultiBodyLinkCollider>(mb.get(), static_cast<int>(k));
-      col->setCollisionShape(shape);
-      ApplyMaterial(l.material, col.get());
-      col->setActivationState(DISABLE_DEACTIVATION);
-      col->setUserIndex(static_cast<int>(I.objects.size()));
-      w.addCollisionObject(col.get(), btBroadphaseProxy::DefaultFilter, btBroadphaseProxy::AllFilter);
-      mb->getLink(static_cast<int>(k)).m_collider = col.get();
-      I.objects.push_back(std::move(col));
-    }
-    // Joint limits for every moving joint.
-    for (size_t k = 0; k < moving.size(); ++k) {
-      const scene::Link& l = body.links[moving[k]];
-      if (l.dof < 0) continue;
-      auto lim = std::make_unique<btMultiBodyJointLimitConstraint>(mb.get(), static_cast<int>(k), l.lower, l.upper);
-      w.addMultiBodyConstraint(lim.get());
-      I.constraints.push_back(std::move(lim));
-    }
-    I.body_mb[bi] = mb.get();
-    I.multibodies.push_back(std::move(mb));
   }
   // Motors, then joint friction, in scene-file order.
   for (const auto& mo : m.motors) {
-    btMultiBody* mb = I.body_mb[mo.joint.body];
+    btMultiBody* mb = I.link_mb[mo.joint.body][mo.joint.link];
     const int link = I.mb_link[mo.joint.body][mo.joint.link];
     auto motor = std::make_unique<btMultiBodyJointMotor>(mb, link, 0.0, mo.max_force * m.dt());
     motor->setPositionTarget(0.0, mo.kp);
@@ -385,7 +412,7 @@ World::World(std::shared_ptr<const Model> model) : model_(std::move(model)), imp
     I.constraints.push_back(std::move(motor));
   }
   for (const auto& fr : m.frictions) {
-    btMultiBody* mb = I.body_mb[fr.joint.body];
+    btMultiBody* mb = I.link_mb[fr.joint.body][fr.joint.link];
     const int link = I.mb_link[fr.joint.body][fr.joint.link];
     auto motor = std::make_unique<btMultiBodyJointMotor>(mb, link, 0.0, fr.max_force * m.dt());
     motor->setVelocityTarget(0.0, 1.0);
@@ -437,7 +464,7 @@ Eigen::Isometry3d World::LinkFrame(LinkRef ref) const {
     scene::BodyLinkFrames(body, body.pose, zeros.data(), &frames);
     return frames[ref.link];
   }
-  btMultiBody* mb = I.body_mb[ref.body];
+  btMultiBody* mb = I.link_mb[ref.body][ref.link];
   const btTransform com = mb->getLink(k).m_cachedWorldTransform;
   return FromBt(com) * l.inertial_origin.inverse();
 }

@@ -1,5 +1,6 @@
 #include "robot/control.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -104,8 +105,11 @@ Observation Controller::Observe(const physics::State& s) const {
   x = x * model_->bodies[block_body_].links[0].inertial_origin.inverse();
   const Eigen::Vector3d be = EulerFromMatrix(x.linear());
   for (int i = 0; i < 3; ++i) o[8 + i] = x.translation()[i], o[11 + i] = be[i];
-  for (int k = 0; k < 2; ++k) o[14 + k] = s.q[observed_dof_[k]] / observed_travel_[k];
-  for (int k = 0; k < 3; ++k) o[16 + k] = s.q[button_dof_[k]] / button_travel_[k];
+  // Open and pressed amounts, clamped to [0, 1] (contacts can push a joint a fraction of a
+  // millimetre past its limit).
+  auto unit = [](double v) { return std::min(1.0, std::max(0.0, v)); };
+  for (int k = 0; k < 2; ++k) o[14 + k] = unit(s.q[observed_dof_[k]] / observed_travel_[k]);
+  for (int k = 0; k < 3; ++k) o[16 + k] = unit(s.q[button_dof_[k]] / button_travel_[k]);
   return o;
 }
 

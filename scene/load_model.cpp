@@ -322,6 +322,7 @@ int Model::FreeIndex(const std::string& name) const {
 }
 
 std::string DefaultScenePath() {
+  if (const char* scene = std::getenv("PG_SCENE")) return scene;
   if (const char* env = std::getenv("PG_MODELS")) return (fs::path(env) / "playground.scene").string();
 #ifdef PG_MODELS_DIR
   return (fs::path(PG_MODELS_DIR) / "playground.scene").string();

@@ -165,8 +165,8 @@ struct Model {
 // (or URDF element) and what is wrong.
 std::shared_ptr<const Model> LoadModel(const std::string& scene_path);
 
-// The scene file shipped in models/ (PG_MODELS_DIR, overridable by the PG_MODELS environment
-// variable, which names a models root).
+// The scene file shipped in models/ (PG_MODELS_DIR); the environment variable PG_SCENE names
+// another scene file, PG_MODELS another models root.
 std::string DefaultScenePath();
 
 }  // namespace pg::scene

@@ -162,7 +162,7 @@
     <origin xyz="0 0 0" rpy="0 0 0"/>
   </joint>
   <link name="door">
-    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="1"/><inertia ixx="0.00242708" ixy="0" ixz="0" iyy="0.0200417" iyz="0" izz="0.0176521"/></inertial>
+    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="2"/><inertia ixx="0.00485417" ixy="0" ixz="0" iyy="0.0400833" iyz="0" izz="0.0353042"/></inertial>
     <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><box size="0.46 0.015 0.17"/></geometry><material name="door"/></visual>
     <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><box size="0.46 0.015 0.17"/></geometry></collision>
   </link>
@@ -182,7 +182,7 @@
     <origin xyz="0 0 0" rpy="0 0 0"/>
   </joint>
   <link name="drawer">
-    <inertial><origin xyz="0 0 0.005" rpy="0 0 0"/><mass value="1"/><inertia ixx="0.00964167" ixy="0" ixz="0" iyy="0.00908333" iyz="0" izz="0.0187083"/></inertial>
+    <inertial><origin xyz="0 0 0.005" rpy="0 0 0"/><mass value="1.5"/><inertia ixx="0.0144625" ixy="0" ixz="0" iyy="0.013625" iyz="0" izz="0.0280625"/></inertial>
     <visual><origin xyz="0 0 0.005" rpy="0 0 0"/><geometry><box size="0.33 0.34 0.01"/></geometry><material name="drawer"/></visual>
     <collision><origin xyz="0 0 0.005" rpy="0 0 0"/><geometry><box size="0.33 0.34 0.01"/></geometry></collision>
   </link>
@@ -264,13 +264,13 @@
     <origin xyz="0 0 0" rpy="0 0 0"/>
   </joint>
   <link name="button_red">
-    <inertial><origin xyz="0 0 0.01" rpy="0 0 0"/><mass value="0.02"/><inertia ixx="4.04167e-06" ixy="0" ixz="0" iyy="4.04167e-06" iyz="0" izz="6.75e-06"/></inertial>
+    <inertial><origin xyz="0 0 0.01" rpy="0 0 0"/><mass value="0.1"/><inertia ixx="2.02083e-05" ixy="0" ixz="0" iyy="2.02083e-05" iyz="0" izz="3.375e-05"/></inertial>
     <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="meshes/button_cap.obj"/></geometry><material name="button_red"/></visual>
     <collision><origin xyz="0 0 0.01" rpy="0 0 0"/><geometry><box size="0.045 0.045 0.02"/></geometry></collision>
   </link>
   <joint name="button_red_joint" type="prismatic">
     <parent link="desk"/><child link="button_red"/>
-    <origin xyz="0.18 0.2 0.815" rpy="0 0 0"/>
+    <origin xyz="0.18 0.2 0.813" rpy="0 0 0"/>
     <axis xyz="0 0 -1"/>
     <limit lower="0" upper="0.012" effort="20" velocity="0.5"/>
   </joint>
@@ -291,13 +291,13 @@
     <origin xyz="0 0 0" rpy="0 0 0"/>
   </joint>
   <link name="button_green">
-    <inertial><origin xyz="0 0 0.01" rpy="0 0 0"/><mass value="0.02"/><inertia ixx="4.04167e-06" ixy="0" ixz="0" iyy="4.04167e-06" iyz="0" izz="6.75e-06"/></inertial>
+    <inertial><origin xyz="0 0 0.01" rpy="0 0 0"/><mass value="0.1"/><inertia ixx="2.02083e-05" ixy="0" ixz="0" iyy="2.02083e-05" iyz="0" izz="3.375e-05"/></inertial>
     <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="meshes/button_cap.obj"/></geometry><material name="button_green"/></visual>
     <collision><origin xyz="0 0 0.01" rpy="0 0 0"/><geometry><box size="0.045 0.045 0.02"/></geometry></collision>
   </link>
   <joint name="button_green_joint" type="prismatic">
     <parent link="desk"/><child link="button_green"/>
-    <origin xyz="0.28 0.2 0.815" rpy="0 0 0"/>
+    <origin xyz="0.28 0.2 0.813" rpy="0 0 0"/>
     <axis xyz="0 0 -1"/>
     <limit lower="0" upper="0.012" effort="20" velocity="0.5"/>
   </joint>
@@ -318,13 +318,13 @@
     <origin xyz="0 0 0" rpy="0 0 0"/>
   </joint>
   <link name="button_blue">
-    <inertial><origin xyz="0 0 0.01" rpy="0 0 0"/><mass value="0.02"/><inertia ixx="4.04167e-06" ixy="0" ixz="0" iyy="4.04167e-06" iyz="0" izz="6.75e-06"/></inertial>
+    <inertial><origin xyz="0 0 0.01" rpy="0 0 0"/><mass value="0.1"/><inertia ixx="2.02083e-05" ixy="0" ixz="0" iyy="2.02083e-05" iyz="0" izz="3.375e-05"/></inertial>
     <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="meshes/button_cap.obj"/></geometry><material name="button_blue"/></visual>
     <collision><origin xyz="0 0 0.01" rpy="0 0 0"/><geometry><box size="0.045 0.045 0.02"/></geometry></collision>
   </link>
   <joint name="button_blue_joint" type="prismatic">
     <parent link="desk"/><child link="button_blue"/>
-    <origin xyz="0.38 0.2 0.815" rpy="0 0 0"/>
+    <origin xyz="0.38 0.2 0.813" rpy="0 0 0"/>
     <axis xyz="0 0 -1"/>
     <limit lower="0" upper="0.012" effort="20" velocity="0.5"/>
   </joint>
