@@ -1,6 +1,7 @@
 #include "apps/common.h"
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
@@ -54,6 +55,39 @@ std::vector<robot::Action> ReadActionCsv(const std::string& path) {
   return out;
 }
 
+void WriteFileAtomic(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) Fail(path, "cannot write");
+    out << text;
+    out.flush();
+    if (!out) {
+      std::remove(tmp.c_str());
+      Fail(path, "write failed");
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    Fail(path, "cannot rename the temporary file into place");
+  }
+}
+
+void WriteActionCsv(const std::string& path, const std::vector<robot::Action>& actions) {
+  std::string text = "# ";
+  for (int i = 0; i < robot::kActionDim; ++i) text += std::string(i ? "," : "") + robot::kActionNames[i];
+  text += "\n";
+  char buf[64];
+  for (const auto& a : actions) {
+    for (int i = 0; i < robot::kActionDim; ++i) {
+      std::snprintf(buf, sizeof buf, "%s%.17g", i ? "," : "", a[i]);
+      text += buf;
+    }
+    text += "\n";
+  }
+  WriteFileAtomic(path, text);
+}
+
 int Main(const char* app, int (*body)(int, char**), int argc, char** argv) {
   try {
     return body(argc, argv);
@@ -71,10 +105,11 @@ Progress::Progress(std::string label, int64_t total, const char* unit)
   start_ = last_ = std::chrono::steady_clock::now();
 }
 
-void Progress::Update(int64_t done) {
+void Progress::Update(int64_t done, bool force) {
   const auto now = std::chrono::steady_clock::now();
   const double since = std::chrono::duration<double>(now - last_).count();
-  if (since < (tty_ ? 0.2 : 5.0) && done < total_) return;
+  // On a terminal: redraw 5 times a second. Otherwise: a line every 5 s (short jobs stay quiet).
+  if (!force && since < (tty_ ? 0.2 : 5.0) && !(tty_ && done == total_)) return;
   last_ = now;
   const double el = std::chrono::duration<double>(now - start_).count();
   const double rate = el > 0 ? done / el : 0;
@@ -85,6 +120,7 @@ void Progress::Update(int64_t done) {
     std::fprintf(stderr, "\r%s [%s%s] %3.0f%% %.0f %s/s ETA %.0fs ", label_.c_str(), std::string(fill, '#').c_str(),
                  std::string(w - fill, '.').c_str(), 100 * frac, rate, unit_, eta);
   } else {
+    printed_ = true;
     std::fprintf(stderr, "%s: %lld/%lld %s (%.0f%%), %.0f %s/s, ETA %.0fs\n", label_.c_str(), (long long)done,
                  (long long)total_, unit_, 100 * frac, rate, unit_, eta);
   }
@@ -95,6 +131,7 @@ void Progress::Finish() {
   if (finished_) return;
   finished_ = true;
   if (tty_) std::fprintf(stderr, "\n");
+  else if (printed_) Update(total_, true);
 }
 
 std::string GitHash() { return PG_GIT_HASH; }

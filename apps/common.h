@@ -14,6 +14,13 @@ namespace pg::apps {
 // starting with '#' (and blank lines) ignored. Throws pg::Error "FILE:LINE: what".
 std::vector<robot::Action> ReadActionCsv(const std::string& path);
 
+// Writes actions in the format ReadActionCsv reads (17 significant digits: exact round trip),
+// atomically (temporary file, then rename).
+void WriteActionCsv(const std::string& path, const std::vector<robot::Action>& actions);
+
+// Writes `text` to `path` atomically: a temporary file in the same directory, then rename.
+void WriteFileAtomic(const std::string& path, const std::string& text);
+
 // Runs `body` and turns pg::Error (and other exceptions) into one line on stderr + exit code 2.
 int Main(const char* app, int (*body)(int, char**), int argc, char** argv);
 
@@ -22,7 +29,7 @@ int Main(const char* app, int (*body)(int, char**), int argc, char** argv);
 class Progress {
  public:
   Progress(std::string label, int64_t total, const char* unit = "steps");
-  void Update(int64_t done);
+  void Update(int64_t done, bool force = false);
   void Finish();
 
  private:
@@ -32,6 +39,7 @@ class Progress {
   bool tty_;
   std::chrono::steady_clock::time_point start_, last_;
   bool finished_ = false;
+  bool printed_ = false;
 };
 
 // The git commit the binary was built from ("unknown" outside a checkout).

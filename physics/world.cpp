@@ -21,6 +21,7 @@
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyGearConstraint.h>
 #include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
 #include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
@@ -419,6 +420,20 @@ World::World(std::shared_ptr<const Model> model) : model_(std::move(model)), imp
     w.addMultiBodyConstraint(motor.get());
     I.friction.push_back(motor.get());
     I.constraints.push_back(std::move(motor));
+  }
+  for (const auto& cp : m.couplings) {
+    btMultiBody* mb_a = I.link_mb[cp.a.body][cp.a.link];
+    btMultiBody* mb_b = I.link_mb[cp.b.body][cp.b.link];
+    if (mb_a != mb_b) Fail(m.scene_file, "coupled joints must belong to one articulation");
+    auto gear = std::make_unique<btMultiBodyGearConstraint>(mb_a, I.mb_link[cp.a.body][cp.a.link], mb_b,
+                                                            I.mb_link[cp.b.body][cp.b.link], btVector3(0, 0, 0),
+                                                            btVector3(0, 0, 0), btMatrix3x3::getIdentity(),
+                                                            btMatrix3x3::getIdentity());
+    gear->setGearRatio(cp.ratio);
+    gear->setErp(0.2);
+    gear->setMaxAppliedImpulse(cp.max_force * m.dt());
+    w.addMultiBodyConstraint(gear.get());
+    I.constraints.push_back(std::move(gear));
   }
   for (const auto& bt : m.buttons) {
     const scene::Link& l = m.link(bt.joint);

@@ -37,6 +37,7 @@ class Controller {
 
   const Arm& arm() const { return arm_; }
   const scene::Model& model() const { return *model_; }
+  const std::shared_ptr<const scene::Model>& model_ptr() const { return model_; }
 
   // Validates the action (throws pg::Error naming the first non-finite element), clips it to
   // Bounds(), solves IK from the previous arm targets and sets the motor targets.

@@ -430,7 +430,7 @@ std::shared_ptr<const Model> LoadModel(const std::string& scene_path) {
       if ((c.target - c.eye).norm() < 1e-6 || (c.target - c.eye).normalized().cross(c.up).norm() < 1e-6)
         r.Error("camera eye, target and up are degenerate");
       saw_camera = true;
-    } else if (key == "material" || key == "motor" || key == "friction" || key == "button" ||
+    } else if (key == "material" || key == "motor" || key == "friction" || key == "button" || key == "couple" ||
                key == "robot" || key == "observe") {
       deferred.emplace_back(r, key);
     } else {
@@ -494,6 +494,16 @@ std::shared_ptr<const Model> LoadModel(const std::string& scene_path) {
       lr.End();
       if (!(fr.max_force > 0)) lr.Error("max_force must be positive");
       m.frictions.push_back(fr);
+    } else if (key == "couple") {
+      Coupling c;
+      c.a = joint_ref(lr, true);
+      c.b = joint_ref(lr, true);
+      lr.Expect("ratio"); c.ratio = lr.Number("ratio");
+      lr.Expect("max_force"); c.max_force = lr.Number("max_force");
+      lr.End();
+      if (c.a.body != c.b.body) lr.Error("coupled joints must belong to one body");
+      if (!(c.max_force > 0) || c.ratio == 0) lr.Error("coupling needs a non-zero ratio and max_force > 0");
+      m.couplings.push_back(c);
     } else if (key == "button") {
       Button bt;
       bt.name = lr.Word("button name");

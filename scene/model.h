@@ -103,6 +103,12 @@ struct JointFriction {  // passive joint with dry friction (zero-velocity motor)
   double max_force = 0;
 };
 
+struct Coupling {  // two joints held at q_a + ratio * q_b = 0 (e.g. parallel gripper fingers)
+  LinkRef a, b;
+  double ratio = -1;
+  double max_force = 0;
+};
+
 struct Button {  // spring-return push button that toggles a lamp
   std::string name;
   LinkRef joint;
@@ -143,6 +149,7 @@ struct Model {
   std::vector<Body> bodies;  // in creation order
   std::vector<Motor> motors;
   std::vector<JointFriction> frictions;
+  std::vector<Coupling> couplings;
   std::vector<Button> buttons;
   std::vector<Observed> observed;
   RobotSpec robot;

@@ -1,1 +1,31 @@
-# tests
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+# Catch2's main, compiled once.
+add_library(pg_test_main OBJECT main.cpp)
+target_link_libraries(pg_test_main PUBLIC Catch2::Catch2)
+
+# Paths the tests need: the apps they run as processes, the models, the golden files.
+set(PG_TEST_DEFS
+  PG_SIM_EXE="$<TARGET_FILE:pg-sim>"
+  PG_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  PG_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
+
+function(pg_test name)
+  add_executable(${name} ${ARGN} $<TARGET_OBJECTS:pg_test_main>)
+  target_link_libraries(${name} PRIVATE pg_robot Catch2::Catch2)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE ${PG_TEST_DEFS})
+  add_dependencies(${name} pg-sim)
+  catch_discover_tests(${name} TEST_PREFIX "${name}: ")
+endfunction()
+
+pg_test(test_scene scene/load_model_test.cpp)
+pg_test(test_physics physics/state_test.cpp physics/determinism_test.cpp physics/sanity_test.cpp)
+pg_test(test_robot robot/arm_test.cpp robot/control_test.cpp)
+pg_test(test_apps apps/pg_sim_test.cpp apps/common_test.cpp)
+target_link_libraries(test_apps PRIVATE pg_apps_common)
+
+if(NOT PG_SKIP_RENDER_TESTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt)
+  add_subdirectory(render)
+endif()
