@@ -57,7 +57,10 @@ add_library(pg_apps_common apps/common.cpp)
 target_link_libraries(pg_apps_common PUBLIC pg_robot)
 
 add_executable(pg-sim apps/pg_sim.cpp)
-target_link_libraries(pg-sim PRIVATE pg_apps_common CLI11::CLI11)
+target_link_libraries(pg-sim PRIVATE pg_apps_common pg_render CLI11::CLI11)
+
+# --- render: offscreen OSMesa renderer, PNG/MP4 output (render/CMakeLists.txt) ---------------
+add_subdirectory(render)
 
 if(PG_BUILD_TESTS)
   enable_testing()

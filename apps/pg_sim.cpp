@@ -1,11 +1,13 @@
 // pg-sim: deterministic replay of an action file or a built-in script.
 #include <cstdio>
 #include <iostream>
+#include <memory>
 
 #include <CLI/CLI.hpp>
 
 #include "apps/common.h"
 #include "physics/world.h"
+#include "render/video.h"
 #include "robot/script.h"
 #include "scene/error.h"
 #include "scene/hash.h"
@@ -23,6 +25,9 @@ struct Options {
   int64_t hash_every = 0;
   bool print_obs = false;
   int64_t check_restore = -1;
+  std::string video;   // render every control step into this .mp4
+  std::string frames;  // ... and/or into this directory of PNGs
+  int size = 128;      // rendered image size (square)
 };
 
 void PrintObs(const robot::Controller& c, const physics::State& s, int64_t step) {
@@ -34,10 +39,11 @@ void PrintObs(const robot::Controller& c, const physics::State& s, int64_t step)
 
 // Runs actions[from, to) on `world`; returns the final state hash.
 uint64_t Run(const robot::Controller& c, physics::World* world, const std::vector<robot::Action>& actions,
-             int64_t from, int64_t to, const Options& opt, bool report) {
+             int64_t from, int64_t to, const Options& opt, bool report, render::Recorder* rec = nullptr) {
   apps::Progress progress("pg-sim", to - from);
   for (int64_t t = from; t < to; ++t) {
     c.Step(world, actions[t]);
+    if (rec) rec->Add(world->GetState());
     if (report && opt.print_obs) PrintObs(c, world->GetState(), t + 1);
     if (report && opt.hash_every > 0 && (t + 1) % opt.hash_every == 0)
       std::printf("step %lld state-hash: %s\n", static_cast<long long>(t + 1),
@@ -68,11 +74,17 @@ int SimMain(int argc, char** argv) {
   app.add_option("--check-restore", opt.check_restore, "Snapshot at control step K, run to the end, restore "
                  "(in place and into a fresh world), run again; exit 1 unless all endings are bit-identical")
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--video", opt.video, "Render the initial state and every control step into this MP4 file");
+  app.add_option("--frames", opt.frames, "Render the initial state and every control step into DIR/frame_NNNNNN.png");
+  app.add_option("--size", opt.size, "Rendered image size in pixels (square)")->capture_default_str()
+      ->check(CLI::Range(1, 4096));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
+  if (opt.check_restore >= 0 && (!opt.video.empty() || !opt.frames.empty()))
+    Fail("--video/--frames", "cannot be combined with --check-restore");
 
   auto model = scene::LoadModel(opt.scene);
   robot::Controller controller(model);
@@ -99,7 +111,13 @@ int SimMain(int argc, char** argv) {
   }
 
   if (opt.check_restore < 0) {
-    const uint64_t h = Run(controller, &world, seq, 0, n, opt, true);
+    std::unique_ptr<render::Recorder> rec;
+    if (!opt.video.empty() || !opt.frames.empty()) {
+      rec = std::make_unique<render::Recorder>(model, opt.size, opt.video, opt.frames);
+      rec->Add(initial);
+    }
+    const uint64_t h = Run(controller, &world, seq, 0, n, opt, true, rec.get());
+    if (rec) rec->Close();
     const physics::State end = world.GetState();
     if (end.actions_clipped > 0)
       std::fprintf(stderr, "pg-sim: %lld of %lld actions were clipped to the action bounds\n",
