@@ -181,6 +181,7 @@ struct World::Impl {
   };
   std::vector<Dof> dofs;
   std::vector<btRigidBody*> free;  // per free index
+  std::vector<scene::LinkRef> object_link;  // per collision object
   std::vector<double> button_travel;
   std::vector<int> button_dof;
 
@@ -204,8 +205,10 @@ struct World::Impl {
           const Eigen::Vector3d p = in_com * v.cast<double>();
           hull->addPoint(btVector3(p.x(), p.y(), p.z()), false);
         }
-        hull->recalcLocalAabb();
         hull->optimizeConvexHull();
+        // Bullet adds a hull's margin outside its points (0.04 m by default): keep it small.
+        hull->setMargin(0.001);
+        hull->recalcLocalAabb();
         shapes.push_back(std::move(hull));
         return shapes.back().get();
       }
@@ -221,7 +224,7 @@ struct World::Impl {
     return shapes.back().get();
   }
 
-  void AddStatic(int body, const scene::Link& l, const Eigen::Isometry3d& frame) {
+  void AddStatic(int body, int link, const scene::Link& l, const Eigen::Isometry3d& frame) {
     for (const auto& c : l.collisions) {
       btCollisionShape* shape = MakeShape(c.shape, Eigen::Isometry3d::Identity());
       btRigidBody::btRigidBodyConstructionInfo info(0.0, nullptr, shape);
@@ -233,6 +236,7 @@ struct World::Impl {
       world->addRigidBody(rb.get(), btBroadphaseProxy::StaticFilter,
                           btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter);
       objects.push_back(std::move(rb));
+      object_link.push_back({body, link});
     }
   }
 };
@@ -315,12 +319,13 @@ World::World(std::shared_ptr<const Model> model) : model_(std::move(model)), imp
       I.body_rigid[bi] = rb.get();
       I.free.push_back(rb.get());
       I.objects.push_back(std::move(rb));
+      I.object_link.push_back({static_cast<int>(bi), 0});
       continue;
     }
 
     // Welded links become static collision objects.
     for (const auto& l : body.links)
-      if (l.world_fixed) I.AddStatic(static_cast<int>(bi), l, body.pose * frames[&l - &body.links[0]]);
+      if (l.world_fixed) I.AddStatic(static_cast<int>(bi), static_cast<int>(&l - &body.links[0]), l, body.pose * frames[&l - &body.links[0]]);
     if (body.kind == BodyKind::kStatic) continue;
 
     // Every tree of moving links hanging off the welded part becomes its own multibody with a
@@ -385,6 +390,7 @@ World::World(std::shared_ptr<const Model> model) : model_(std::move(model)), imp
         w.addCollisionObject(col.get(), btBroadphaseProxy::DefaultFilter, btBroadphaseProxy::AllFilter);
         mb->getLink(static_cast<int>(k)).m_collider = col.get();
         I.objects.push_back(std::move(col));
+        I.object_link.push_back({static_cast<int>(bi), moving[k]});
       }
       // Joint limits for the passive joints. Motor-driven joints get targets inside their
       // limits (IK clamps, action bounds) and need no limit rows, which are costly on the arm.
@@ -456,6 +462,12 @@ World::~World() {
 }
 
 int World::num_collision_objects() const { return static_cast<int>(impl_->objects.size()); }
+
+std::string World::ObjectName(int object) const {
+  if (object < 0 || object >= num_collision_objects()) return "?";
+  const auto& o = impl_->object_link[object];
+  return model_->bodies[o.body].name + ":" + model_->bodies[o.body].links[o.link].name;
+}
 
 double World::q(int dof) const {
   const auto& d = impl_->dofs[dof];

@@ -56,8 +56,10 @@ class World {
   int64_t& actions_clipped() { return aux_.actions_clipped; }
   Rng& rng() { return aux_.rng; }
 
-  // Number of Bullet collision objects (manifold object ids index these).
+  // Number of Bullet collision objects (manifold object ids index these), and the
+  // "body:link" an object belongs to.
   int num_collision_objects() const;
+  std::string ObjectName(int object) const;
 
  private:
   struct Impl;

@@ -173,9 +173,9 @@
     <limit lower="0" upper="0.49" effort="50" velocity="1"/>
   </joint>
   <link name="door_knob">
-    <inertial><origin xyz="0 -0.0275 0.04" rpy="0 0 0"/><mass value="0.1"/><inertia ixx="0.000176667" ixy="0" ixz="0" iyy="0.000166667" iyz="0" izz="1.66667e-05"/></inertial>
-    <visual><origin xyz="0 -0.0275 0.04" rpy="0 0 0"/><geometry><box size="0.02 0.04 0.14"/></geometry><material name="metal"/></visual>
-    <collision><origin xyz="0 -0.0275 0.04" rpy="0 0 0"/><geometry><box size="0.02 0.04 0.14"/></geometry></collision>
+    <inertial><origin xyz="0 -0.0225 0.035" rpy="0 0 0"/><mass value="0.1"/><inertia ixx="0.000148333" ixy="0" ixz="0" iyy="0.000144167" iyz="0" izz="1.08333e-05"/></inertial>
+    <visual><origin xyz="0 -0.0225 0.035" rpy="0 0 0"/><geometry><box size="0.02 0.03 0.13"/></geometry><material name="metal"/></visual>
+    <collision><origin xyz="0 -0.0225 0.035" rpy="0 0 0"/><geometry><box size="0.02 0.03 0.13"/></geometry></collision>
   </link>
   <joint name="door_knob_fix" type="fixed">
     <parent link="door"/><child link="door_knob"/>

@@ -86,9 +86,9 @@
     <limit lower="-3.05" upper="3.05" effort="50" velocity="3"/>
   </joint>
   <link name="hand">
-    <inertial><origin xyz="0 0 0.025" rpy="0 0 0"/><mass value="0.6"/><inertia ixx="0.001405" ixy="0" ixz="0" iyy="0.000205" iyz="0" izz="0.00136"/></inertial>
-    <visual><origin xyz="0 0 0.025" rpy="0 0 0"/><geometry><box size="0.04 0.16 0.05"/></geometry><material name="robot_grey"/></visual>
-    <collision><origin xyz="0 0 0.025" rpy="0 0 0"/><geometry><box size="0.04 0.16 0.05"/></geometry></collision>
+    <inertial><origin xyz="0 0 0.025" rpy="0 0 0"/><mass value="0.6"/><inertia ixx="0.000845" ixy="0" ixz="0" iyy="0.000205" iyz="0" izz="0.0008"/></inertial>
+    <visual><origin xyz="0 0 0.025" rpy="0 0 0"/><geometry><box size="0.04 0.12 0.05"/></geometry><material name="robot_grey"/></visual>
+    <collision><origin xyz="0 0 0.025" rpy="0 0 0"/><geometry><box size="0.04 0.12 0.05"/></geometry></collision>
   </link>
   <joint name="hand_joint" type="fixed">
     <parent link="link7"/><child link="hand"/>
