@@ -106,6 +106,7 @@ Progress::Progress(std::string label, int64_t total, const char* unit)
 }
 
 void Progress::Update(int64_t done, bool force) {
+  std::lock_guard<std::mutex> lock(mu_);
   const auto now = std::chrono::steady_clock::now();
   const double since = std::chrono::duration<double>(now - last_).count();
   // On a terminal: redraw 5 times a second. Otherwise: a line every 5 s (short jobs stay quiet).
@@ -131,7 +132,10 @@ void Progress::Finish() {
   if (finished_) return;
   finished_ = true;
   if (tty_) std::fprintf(stderr, "\n");
-  else if (printed_) Update(total_, true);
+  else if (printed_) {
+    printed_ = false;
+    Update(total_, true);
+  }
 }
 
 std::string GitHash() { return PG_GIT_HASH; }

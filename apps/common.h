@@ -2,6 +2,7 @@
 #pragma once
 
 #include <chrono>
+#include <mutex>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -25,7 +26,7 @@ void WriteFileAtomic(const std::string& path, const std::string& text);
 int Main(const char* app, int (*body)(int, char**), int argc, char** argv);
 
 // Progress on stderr: a bar with rate and ETA on a terminal, a plain line every few seconds
-// otherwise.
+// otherwise. Update() may be called from several threads.
 class Progress {
  public:
   Progress(std::string label, int64_t total, const char* unit = "steps");
@@ -40,6 +41,7 @@ class Progress {
   std::chrono::steady_clock::time_point start_, last_;
   bool finished_ = false;
   bool printed_ = false;
+  std::mutex mu_;
 };
 
 // The git commit the binary was built from ("unknown" outside a checkout).

@@ -109,7 +109,7 @@ class MeshCache {
     Assimp::Importer importer;
     importer.SetPropertyFloat(AI_CONFIG_PP_GSN_MAX_SMOOTHING_ANGLE, 45.0f);
     const aiScene* sc = importer.ReadFile(
-        full, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_GenSmoothNormals |
+        full, aiProcess_Triangulate | aiProcess_GenSmoothNormals |
                   aiProcess_PreTransformVertices);
     if (!sc || !sc->mRootNode) Fail(where, "cannot read mesh '" + rel + "': " + importer.GetErrorString());
     auto mesh = std::make_shared<Mesh>();

@@ -28,15 +28,14 @@ robot::Waypoint W(double x, double y, double z, double yaw, double fingers, doub
 
 double Tcp(const Snapshot& s, int i) { return s.obs[i]; }
 
-// Normalises a grasp yaw into [-pi/2, pi/2] (the gripper is symmetric under a half turn).
-double HalfTurn(double a) {
+}  // namespace
+
+double prim::HalfTurn(double a) {
   a = WrapAngle(a);
   if (a > M_PI / 2) a -= M_PI;
   if (a < -M_PI / 2) a += M_PI;
   return a;
 }
-
-}  // namespace
 
 void PlaceBlock(const scene::Model& m, physics::State* s, const Eigen::Vector3d& pos, const Eigen::Matrix3d& rot) {
   const int b = m.FindBody("block");
@@ -298,7 +297,7 @@ prim::Path Experts::Plan(Task t, const Snapshot& start, Rng& rng, Snapshot* inte
       // Towards the robot only when there is room before the desk's front edge.
       const double centre[3] = {0.0, M_PI, -M_PI / 2};
       const double a = centre[rng.Below(b.y() > -0.08 ? 3 : 2)] + rng.Uniform(-0.4, 0.4);
-      add(PushBlock(start, Eigen::Vector2d(std::cos(a), std::sin(a)), 0.12, speed, rng, kDeskTopZ + 0.10));
+      add(PushBlock(start, Eigen::Vector2d(std::cos(a), std::sin(a)), 0.14, 1.6 * speed, rng, kDeskTopZ + 0.095));
       break;
     }
     case Task::kPushRed:

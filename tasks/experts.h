@@ -21,6 +21,8 @@ physics::State Settle(const robot::Controller& c, physics::World* world, const p
 namespace prim {
 using Path = std::vector<robot::Waypoint>;
 constexpr double kSafeZ = 0.78;  // travel height above the desk clutter
+// Normalises a grasp yaw into [-pi/2, pi/2] (the gripper is symmetric under a half turn).
+double HalfTurn(double a);
 // Grasp yaw for the block as it lies (fingers across its width), in [-pi/2, pi/2].
 double GraspYaw(const Snapshot& s);
 Path GraspBlock(const Snapshot& s, double speed, Rng& rng, double lift_z);

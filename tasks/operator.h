@@ -1,0 +1,43 @@
+// The scripted play operator: a stand-in for the paper's human in VR.
+//
+// Play as the paper describes it: look at the current state, pick a goal the scene affords,
+// choose one of several ways to reach it, execute it imperfectly, and carry on from wherever it
+// ended — no resets, no task labels. The repertoire covers the 18 evaluated behaviours and
+// interactions that no task evaluates (pushing the block about, dropping it, knocking the door
+// with the held block, nudging things, fidgeting between goals).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "tasks/experts.h"
+
+namespace pg::tasks {
+
+struct OperatorOptions {
+  double miss_probability = 0.08;     // a grasp or push aimed off by a few centimetres
+  double drop_probability = 0.05;     // let go of a carried block mid-way
+  double fidget_probability = 0.15;   // idle motion between goals
+  double noise_m = 0.008;             // waypoint jitter
+  double min_speed = 0.6, max_speed = 1.5;
+};
+
+class Operator {
+ public:
+  Operator(const robot::Controller& c, OperatorOptions o = OperatorOptions()) : c_(c), o_(o) {}
+
+  // The next behaviour from the current snapshot: a name (for logs/tests, never stored in the
+  // data) and its waypoints. Always returns at least one waypoint.
+  prim::Path Next(const Snapshot& now, Rng& rng, std::string* behaviour = nullptr) const;
+
+  // The block is somewhere the arm cannot reach (fell to the floor, into the bin, ...).
+  static bool BlockLost(const Snapshot& s);
+  // Names of every behaviour Next() can choose.
+  static const std::vector<std::string>& Repertoire();
+
+ private:
+  const robot::Controller& c_;
+  OperatorOptions o_;
+};
+
+}  // namespace pg::tasks

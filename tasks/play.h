@@ -1,0 +1,34 @@
+// Action generators for continuous data collection: the scripted play operator and uniform
+// random actions. Both are pure functions of (state, rng): the same seed gives the same data.
+#pragma once
+
+#include <deque>
+
+#include "tasks/operator.h"
+
+namespace pg::tasks {
+
+class PlayGenerator {
+ public:
+  PlayGenerator(const robot::Controller& c, OperatorOptions o = OperatorOptions()) : c_(c), op_(c, o) {}
+  // Forget any behaviour in progress (at the start of a segment).
+  void Reset() { queue_.clear(); }
+  // The next action; plans the next behaviour from `s` when the current one is finished.
+  robot::Action Next(const physics::State& s, Rng& rng);
+  // The behaviour being executed (empty before the first call).
+  const std::string& behaviour() const { return behaviour_; }
+  int64_t behaviours_started() const { return started_; }
+
+ private:
+  const robot::Controller& c_;
+  Operator op_;
+  std::deque<robot::Action> queue_;
+  std::string behaviour_;
+  int64_t started_ = 0;
+};
+
+// Actions drawn uniformly from robot::Bounds(), independently every control step (the paper's
+// random-exploration data).
+robot::Action RandomAction(Rng& rng);
+
+}  // namespace pg::tasks
