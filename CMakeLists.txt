@@ -62,6 +62,10 @@ target_link_libraries(pg-sim PRIVATE pg_apps_common pg_render CLI11::CLI11)
 # --- render: offscreen OSMesa renderer, PNG/MP4 output (render/CMakeLists.txt) ---------------
 add_subdirectory(render)
 
+# --- learning: HDF5 datasets, episode recording/replay, coverage (learning/CMakeLists.txt) ----
+add_subdirectory(learning)
+target_link_libraries(pg-sim PRIVATE pg_record)
+
 if(PG_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

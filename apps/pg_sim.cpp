@@ -6,6 +6,8 @@
 #include <CLI/CLI.hpp>
 
 #include "apps/common.h"
+#include "apps/record.h"
+#include "learning/dataset.h"
 #include "physics/world.h"
 #include "render/video.h"
 #include "robot/script.h"
@@ -28,6 +30,9 @@ struct Options {
   std::string video;   // render every control step into this .mp4
   std::string frames;  // ... and/or into this directory of PNGs
   int size = 128;      // rendered image size (square)
+  std::string replay;   // dataset file: re-simulate one of its episodes
+  std::string episode;  // ... this one
+  bool verify = false;  // ... and compare with what is stored, bitwise
 };
 
 void PrintObs(const robot::Controller& c, const physics::State& s, int64_t step) {
@@ -54,6 +59,71 @@ uint64_t Run(const robot::Controller& c, physics::World* world, const std::vecto
   return physics::Hash(world->GetState());
 }
 
+// --replay FILE --episode NAME [--verify]: restore the episode's first keyframe into a fresh
+// World, re-simulate its stored actions; with --verify exit 1 unless every stored observation,
+// lamp state and keyframe state is bit-identical to the re-simulation.
+int Replay(const Options& opt) {
+  const learning::DatasetReader reader(opt.replay);
+  const std::string where = opt.replay + ": /data/" + opt.episode;
+  if (!reader.Has(opt.episode)) {
+    const auto& names = reader.episode_names();
+    Fail(where, "no such episode (the file has " + std::to_string(names.size()) + ": " +
+                    (names.empty() ? std::string("none") : names.front() + " .. " + names.back()) + ")");
+  }
+  const learning::Episode ep = reader.Read(opt.episode);
+  auto model = scene::LoadModel(opt.scene);
+  const learning::DatasetInfo& info = reader.info();
+  if (info.control_hz != model->control_hz || info.physics_hz != model->physics_hz)
+    Fail(opt.replay, "/data: recorded at " + std::to_string(info.control_hz) + " Hz control, " +
+                         std::to_string(info.physics_hz) + " Hz physics; the scene runs at " +
+                         std::to_string(model->control_hz) + " and " + std::to_string(model->physics_hz));
+  if (info.model_hash != model->content_hash)
+    std::fprintf(stderr, "pg-sim: warning: %s was recorded with model %s, the scene is %s: the replay may diverge\n",
+                 opt.replay.c_str(), HexDigest(info.model_hash).c_str(), HexDigest(model->content_hash).c_str());
+  robot::Controller controller(model);
+  physics::World world(model);
+  const physics::State initial = physics::Deserialize(ep.keyframe_states[0], *model, where + "/states/bytes");
+  int64_t n = ep.num_samples;
+  if (opt.steps >= 0 && opt.steps < n) n = opt.steps;
+  std::unique_ptr<render::Recorder> rec;
+  if (!opt.video.empty() || !opt.frames.empty()) {
+    rec = std::make_unique<render::Recorder>(model, opt.size, opt.video, opt.frames);
+    rec->Add(initial);
+  }
+  if (opt.print_obs) {
+    std::printf("# step");
+    for (const char* name : robot::kObsNames) std::printf(",%s", name);
+    std::printf("\n");
+    PrintObs(controller, initial, 0);
+  }
+  apps::Progress progress("pg-sim", n);
+  apps::ReplayOptions ro;
+  ro.verify = opt.verify;
+  ro.steps = n;
+  ro.on_step = [&](int64_t t, const physics::World& w) {
+    if (rec) rec->Add(w.GetState());
+    if (opt.print_obs) PrintObs(controller, w.GetState(), t + 1);
+    if (opt.hash_every > 0 && (t + 1) % opt.hash_every == 0)
+      std::printf("step %lld state-hash: %s\n", static_cast<long long>(t + 1), HexDigest(physics::Hash(w.GetState())).c_str());
+    if (!opt.print_obs && opt.hash_every == 0) progress.Update(t + 1);
+  };
+  const apps::ReplayResult r = apps::ReplayEpisode(controller, &world, ep, where, ro);
+  progress.Finish();
+  if (rec) rec->Close();
+  bool ok = true;
+  if (opt.verify) {
+    ok = r.mismatches == 0;
+    if (ok)
+      std::printf("verify: bit-identical (%lld steps, %lld values, %lld keyframes)\n", static_cast<long long>(r.steps),
+                  static_cast<long long>(r.checked_values), static_cast<long long>(r.checked_keyframes));
+    else
+      std::printf("verify: MISMATCH at %s (%lld differences in all)\n", r.first_mismatch.c_str(),
+                  static_cast<long long>(r.mismatches));
+  }
+  std::printf("state-hash: %s\n", HexDigest(r.final_hash).c_str());
+  return ok ? 0 : 1;
+}
+
 int SimMain(int argc, char** argv) {
   Options opt;
   CLI::App app{"pg-sim: deterministic replay of an action file or a built-in script in the Playground.\n"
@@ -78,10 +148,25 @@ int SimMain(int argc, char** argv) {
   app.add_option("--frames", opt.frames, "Render the initial state and every control step into DIR/frame_NNNNNN.png");
   app.add_option("--size", opt.size, "Rendered image size in pixels (square)")->capture_default_str()
       ->check(CLI::Range(1, 4096));
+  auto* replay = app.add_option("--replay", opt.replay, "Dataset file (.h5): restore an episode's first keyframe "
+                                 "and re-simulate its stored actions (needs --episode)");
+  auto* episode = app.add_option("--episode", opt.episode, "Episode of --replay, e.g. demo_0");
+  auto* verify = app.add_flag("--verify", opt.verify, "With --replay: exit 1 unless every stored observation, lamp "
+                              "state and keyframe state is bit-identical to the re-simulation");
+  replay->needs(episode);
+  episode->needs(replay);
+  verify->needs(replay);
+  replay->excludes(actions);
+  replay->excludes(script);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
+  }
+  if (!opt.replay.empty()) {
+    if (opt.check_restore >= 0 || opt.perturb_ee != 0 || opt.seed != 0)
+      Fail("--replay", "cannot be combined with --check-restore, --perturb-ee or --seed (the episode has its own start)");
+    return Replay(opt);
   }
   if (opt.check_restore >= 0 && (!opt.video.empty() || !opt.frames.empty()))
     Fail("--video/--frames", "cannot be combined with --check-restore");

@@ -26,6 +26,9 @@ pg_test(test_robot robot/arm_test.cpp robot/control_test.cpp)
 pg_test(test_apps apps/pg_sim_test.cpp apps/common_test.cpp)
 target_link_libraries(test_apps PRIVATE pg_apps_common)
 
+# Datasets, recording/replay, coverage.
+add_subdirectory(learning)
+
 if(NOT PG_SKIP_RENDER_TESTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt)
   add_subdirectory(render)
 endif()

@@ -1,0 +1,107 @@
+// pg-coverage: interaction-space coverage of datasets against collection time (the paper's
+// appendix "Coverage Analysis of Interaction Space"; quantization in tasks/coverage.h).
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "apps/common.h"
+#include "learning/dataset.h"
+#include "scene/error.h"
+#include "tasks/coverage.h"
+
+namespace pg {
+namespace {
+
+std::string CsvField(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string o = "\"";
+  for (char c : s) o += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return o + "\"";
+}
+
+int CoverageMain(int argc, char** argv) {
+  std::vector<std::string> files;
+  std::string out;
+  double minutes = 0;
+  double every = 30;
+  CLI::App app{"pg-coverage: interaction-space coverage of datasets against collection time.\n"
+               "The 11 object dimensions of the observation (block position and Euler angles, door,\n"
+               "drawer, three buttons) are quantized into 10 bins each over fixed ranges (block x\n"
+               "[-0.55, 0.55], y [-0.45, 0.35], z [0.35, 1.0] m, clamped; angles [-pi, pi]; the five\n"
+               "articulations [0, 1]); each dataset's episodes are walked in collection order counting\n"
+               "distinct cells. Writes DIR/coverage.csv (dataset, kind, minutes, cells) and\n"
+               "DIR/coverage.png, and prints a summary (cells at equal collection time)."};
+  app.add_option("datasets", files, "Dataset files (.h5) written by the collection tools")->required()->check(CLI::ExistingFile);
+  app.add_option("--out", out, "Output directory (created if missing)")->required();
+  app.add_option("--minutes", minutes, "Truncate every dataset at this much collection time (0 = no limit)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  app.add_option("--every", every, "Seconds of collection time between CSV rows / plot points")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+
+  std::vector<std::unique_ptr<learning::DatasetReader>> readers;
+  std::vector<tasks::CoverageCurve> curves;
+  for (const std::string& f : files) {
+    readers.push_back(std::make_unique<learning::DatasetReader>(f));
+    curves.push_back(tasks::ComputeCoverage(*readers.back(), every, minutes > 0 ? minutes : std::numeric_limits<double>::infinity()));
+  }
+
+  std::error_code ec;
+  std::filesystem::create_directories(out, ec);
+  if (ec) Fail(out, "cannot create the output directory: " + ec.message());
+  std::string csv = "dataset,kind,minutes,cells\n";
+  char buf[96];
+  for (const auto& c : curves)
+    for (const auto& p : c.points) {
+      std::snprintf(buf, sizeof buf, ",%.4f,%lld\n", p.minutes, static_cast<long long>(p.cells));
+      csv += CsvField(c.path) + "," + c.kind + buf;
+    }
+  apps::WriteFileAtomic(out + "/coverage.csv", csv);
+  const std::vector<uint8_t> png = tasks::PlotCoveragePng(curves);
+  apps::WriteFileAtomic(out + "/coverage.png", std::string(png.begin(), png.end()));
+
+  // Summary at equal collection time: the shortest dataset's.
+  double common = std::numeric_limits<double>::infinity();
+  size_t width = 7;
+  for (const auto& c : curves) {
+    common = std::min(common, c.minutes);
+    width = std::max(width, c.label.size());
+  }
+  // Cells at exactly T: the end of a curve, a point on it, or a second, truncated walk.
+  std::vector<int64_t> at_common;
+  for (size_t i = 0; i < curves.size(); ++i) {
+    const auto& c = curves[i];
+    bool exact = false;
+    for (const auto& p : c.points) exact = exact || std::fabs(p.minutes - common) < 1e-9;
+    at_common.push_back(exact ? tasks::CellsAt(c, common) : tasks::ComputeCoverage(*readers[i], every, common).cells);
+  }
+  const int64_t ref = at_common[0];
+  std::printf("%-*s  %-6s  %8s  %9s  %8s  %9s  %8s\n", static_cast<int>(width), "dataset", "kind", "minutes", "samples",
+              "cells", "cells@T", "ratio@T");
+  for (size_t i = 0; i < curves.size(); ++i) {
+    const auto& c = curves[i];
+    const int64_t at = at_common[i];
+    std::printf("%-*s  %-6s  %8.1f  %9lld  %8lld  %9lld  %8s\n", static_cast<int>(width), c.label.c_str(), c.kind.c_str(),
+                c.minutes, static_cast<long long>(c.samples), static_cast<long long>(c.cells), static_cast<long long>(at),
+                ref > 0 ? (std::snprintf(buf, sizeof buf, "%.2f", double(at) / ref), buf) : "-");
+  }
+  std::printf("T = %.2f min (the shortest dataset); ratio@T = cells@T / cells@T of %s\n"
+              "wrote %s/coverage.csv and %s/coverage.png\n",
+              common, curves[0].label.c_str(), out.c_str(), out.c_str());
+  return 0;
+}
+
+}  // namespace
+}  // namespace pg
+
+int main(int argc, char** argv) { return pg::apps::Main("pg-coverage", pg::CoverageMain, argc, argv); }

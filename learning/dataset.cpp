@@ -1,0 +1,935 @@
+#include "learning/dataset.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <set>
+#include <sstream>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <H5Cpp.h>
+
+#include "scene/error.h"
+#include "scene/hash.h"
+
+namespace pg::learning {
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// Small helpers
+
+// The named observation keys: columns [first, first + cols) of obs/state.
+struct ObsKey {
+  const char* name;
+  int first, cols;
+};
+constexpr ObsKey kObsKeys[] = {{"ee_pos", 0, 3},    {"ee_rpy", 3, 3}, {"gripper", 6, 2},
+                               {"block_pos", 8, 3}, {"block_rpy", 11, 3}, {"door", 14, 1},
+                               {"drawer", 15, 1},   {"buttons", 16, 3}};
+
+const std::set<std::string>& Kinds() {
+  static const std::set<std::string> k{"expert", "play", "random"};
+  return k;
+}
+
+std::string Dims(const std::vector<hsize_t>& d) {
+  if (d.empty()) return "a scalar";
+  std::string s;
+  for (size_t i = 0; i < d.size(); ++i) s += (i ? " x " : "") + std::to_string(d[i]);
+  return s;
+}
+
+std::string Num(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+// A JSON syntax check (RFC 8259 grammar, no semantics): enough to refuse a truncated or hand-mangled
+// env_args / config string.
+class JsonChecker {
+ public:
+  explicit JsonChecker(const std::string& s) : s_(s) {}
+  // "" if valid, else what is wrong.
+  std::string Check() {
+    Ws();
+    if (!Value(0)) return err_;
+    Ws();
+    if (i_ != s_.size()) return At("trailing characters");
+    return "";
+  }
+
+ private:
+  bool Value(int depth) {
+    if (depth > 200) return Bad("nested too deeply");
+    if (i_ >= s_.size()) return Bad("unexpected end");
+    const char c = s_[i_];
+    if (c == '{') {
+      ++i_;
+      Ws();
+      if (Peek('}')) return ++i_, true;
+      while (true) {
+        Ws();
+        if (!String()) return false;
+        Ws();
+        if (!Eat(':')) return false;
+        Ws();
+        if (!Value(depth + 1)) return false;
+        Ws();
+        if (Peek(',')) { ++i_; continue; }
+        return Eat('}');
+      }
+    }
+    if (c == '[') {
+      ++i_;
+      Ws();
+      if (Peek(']')) return ++i_, true;
+      while (true) {
+        Ws();
+        if (!Value(depth + 1)) return false;
+        Ws();
+        if (Peek(',')) { ++i_; continue; }
+        return Eat(']');
+      }
+    }
+    if (c == '"') return String();
+    if (c == '-' || std::isdigit(static_cast<unsigned char>(c))) return Number();
+    for (const char* lit : {"true", "false", "null"}) {
+      if (s_.compare(i_, std::strlen(lit), lit) == 0) return i_ += std::strlen(lit), true;
+    }
+    return Bad("unexpected character");
+  }
+  bool String() {
+    if (!Eat('"')) return false;
+    while (i_ < s_.size()) {
+      const unsigned char c = s_[i_++];
+      if (c == '"') return true;
+      if (c < 0x20) return Bad("control character in a string");
+      if (c == '\\') {
+        if (i_ >= s_.size()) break;
+        const char e = s_[i_++];
+        if (e == 'u') {
+          for (int k = 0; k < 4; ++k, ++i_)
+            if (i_ >= s_.size() || !std::isxdigit(static_cast<unsigned char>(s_[i_]))) return Bad("bad \\u escape");
+        } else if (!std::strchr("\"\\/bfnrt", e)) {
+          return Bad("bad escape");
+        }
+      }
+    }
+    return Bad("unterminated string");
+  }
+  bool Number() {
+    const size_t start = i_;
+    if (Peek('-')) ++i_;
+    if (Peek('0')) ++i_;
+    else if (!Digits()) return Bad("bad number");
+    if (Peek('.')) {
+      ++i_;
+      if (!Digits()) return Bad("bad number");
+    }
+    if (Peek('e') || Peek('E')) {
+      ++i_;
+      if (Peek('+') || Peek('-')) ++i_;
+      if (!Digits()) return Bad("bad number");
+    }
+    return i_ > start;
+  }
+  bool Digits() {
+    const size_t start = i_;
+    while (i_ < s_.size() && std::isdigit(static_cast<unsigned char>(s_[i_]))) ++i_;
+    return i_ > start;
+  }
+  void Ws() {
+    while (i_ < s_.size() && std::strchr(" \t\r\n", s_[i_]) && s_[i_] != '\0') ++i_;
+  }
+  bool Peek(char c) const { return i_ < s_.size() && s_[i_] == c; }
+  bool Eat(char c) {
+    if (Peek(c)) return ++i_, true;
+    return Bad(std::string("expected '") + c + "'");
+  }
+  bool Bad(const std::string& what) {
+    err_ = At(what);
+    return false;
+  }
+  std::string At(const std::string& what) const { return "invalid JSON (" + what + " at offset " + std::to_string(i_) + ")"; }
+
+  const std::string& s_;
+  size_t i_ = 0;
+  std::string err_;
+};
+
+// The innermost message of HDF5's error stack (e.g. "truncated file: eof = 3000, ..."), which says
+// more than the C++ exception's "H5Fopen failed"; the stack is then cleared.
+herr_t InnermostError(unsigned n, const H5E_error2_t* err, void* out) {
+  if (n == 0 && err && err->desc && *err->desc) *static_cast<std::string*>(out) = err->desc;
+  return 0;
+}
+std::string Detail(const H5::Exception& e) {
+  std::string inner;
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, InnermostError, &inner);  // upward: the innermost comes first
+  H5Eclear2(H5E_DEFAULT);
+  const std::string s = e.getDetailMsg();
+  return inner.empty() ? s : s + ": " + inner;
+}
+
+// The seal: HDF5 leaves the file's first 512 bytes (its "user block") to the application. The
+// writer puts "PGDATASET1 unsealed" there when it starts and, once HDF5 has closed the file,
+// "PGDATASET1 sealed fnv1a64=<16 hex> bytes=<size>" with a hash of everything after the block.
+// The reader checks it before HDF5 parses anything: HDF5 1.10 does not checksum every structure
+// (the global heap holding variable-length strings has none) and can crash on damaged bytes.
+constexpr size_t kUserBlock = 512;
+constexpr char kSealMagic[] = "PGDATASET1 ";
+
+void WriteUserBlock(const std::string& file, const std::string& text, const std::string& where) {
+  std::string block(kUserBlock, '\0');
+  block.replace(0, text.size(), text);
+  const int fd = ::open(file.c_str(), O_WRONLY);
+  const bool ok = fd >= 0 && ::pwrite(fd, block.data(), block.size(), 0) == static_cast<ssize_t>(block.size());
+  const std::string why = std::strerror(errno);
+  if (fd >= 0) ::close(fd);
+  if (!ok) Fail(where, "cannot write the header of " + file + ": " + why);
+}
+
+// Hash of the bytes after the user block, and their count (+ the block) = the file size.
+bool HashContent(const std::string& file, uint64_t* hash, uint64_t* size) {
+  FILE* f = std::fopen(file.c_str(), "rb");
+  if (!f) return false;
+  Hasher h;
+  std::vector<char> buf(1 << 20);
+  uint64_t n = 0;
+  bool ok = std::fseek(f, kUserBlock, SEEK_SET) == 0;
+  size_t got;
+  while (ok && (got = std::fread(buf.data(), 1, buf.size(), f)) > 0) {
+    h.Bytes(buf.data(), got);
+    n += got;
+  }
+  ok = ok && !std::ferror(f);
+  std::fclose(f);
+  *hash = h.Digest();
+  *size = n + kUserBlock;
+  return ok;
+}
+
+bool ValidName(const std::string& n) { return !n.empty() && n != "." && n != ".." && n.find('/') == std::string::npos; }
+
+// Checks that every element of a rows x cols matrix is finite; `names` labels the columns.
+void CheckFinite(const std::vector<double>& v, int64_t cols, const std::string& where,
+                 const std::vector<std::string>& names = {}) {
+  for (size_t i = 0; i < v.size(); ++i) {
+    if (std::isfinite(v[i])) continue;
+    const int64_t r = static_cast<int64_t>(i) / cols, c = static_cast<int64_t>(i) % cols;
+    std::string col = cols > 1 ? ", column " + std::to_string(c) : "";
+    if (cols > 1 && c < static_cast<int64_t>(names.size())) col += " (" + names[c] + ")";
+    throw Error(where + ": row " + std::to_string(r) + col + " is not finite (" + Num(v[i]) + ")");
+  }
+}
+
+void CheckFlags(const std::vector<uint8_t>& v, int64_t cols, const std::string& where) {
+  for (size_t i = 0; i < v.size(); ++i)
+    if (v[i] > 1)
+      throw Error(where + ": row " + std::to_string(i / cols) + (cols > 1 ? ", column " + std::to_string(i % cols) : "") +
+                  " is " + std::to_string(v[i]) + ", expected 0 or 1");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Writing
+
+// Types as stored in the file.
+const H5::PredType& FileType(const double*) { return H5::PredType::IEEE_F64LE; }
+const H5::PredType& FileType(const uint8_t*) { return H5::PredType::STD_U8LE; }
+const H5::PredType& FileType(const int64_t*) { return H5::PredType::STD_I64LE; }
+const H5::PredType& MemType(const double*) { return H5::PredType::NATIVE_DOUBLE; }
+const H5::PredType& MemType(const uint8_t*) { return H5::PredType::NATIVE_UINT8; }
+const H5::PredType& MemType(const int64_t*) { return H5::PredType::NATIVE_INT64; }
+const H5::PredType& MemType(const uint64_t*) { return H5::PredType::NATIVE_UINT64; }
+
+H5::StrType VlenUtf8() {
+  H5::StrType t(H5::PredType::C_S1, H5T_VARIABLE);
+  t.setCset(H5T_CSET_UTF8);
+  return t;
+}
+
+// Chunked (about 256 KiB per chunk along the first dimension), shuffled, deflated, no object times.
+H5::DSetCreatPropList Dcpl(const std::vector<hsize_t>& dims, size_t elem_bytes) {
+  H5::DSetCreatPropList p;
+  std::vector<hsize_t> chunk = dims;
+  hsize_t row_bytes = elem_bytes;
+  for (size_t i = 1; i < dims.size(); ++i) row_bytes *= std::max<hsize_t>(dims[i], 1);
+  const hsize_t rows = std::max<hsize_t>(1, (256 * 1024) / row_bytes);
+  chunk[0] = std::max<hsize_t>(1, std::min<hsize_t>(dims[0], rows));
+  for (size_t i = 1; i < chunk.size(); ++i) chunk[i] = std::max<hsize_t>(chunk[i], 1);
+  p.setChunk(static_cast<int>(chunk.size()), chunk.data());
+  p.setShuffle();
+  p.setDeflate(4);
+  H5Pset_obj_track_times(p.getId(), false);
+  return p;
+}
+
+H5::DataSpace Space(const std::vector<hsize_t>& dims) {
+  // A zero-length first dimension needs an extendible space (chunk dims must fit the maximum).
+  std::vector<hsize_t> maxdims = dims;
+  if (!dims.empty() && dims[0] == 0) maxdims[0] = H5S_UNLIMITED;
+  return H5::DataSpace(static_cast<int>(dims.size()), dims.data(), maxdims.data());
+}
+
+template <class T>
+void WriteArray(const H5::Group& g, const std::string& name, const T* data, const std::vector<hsize_t>& dims) {
+  H5::DataSet d = g.createDataSet(name, FileType(data), Space(dims), Dcpl(dims, sizeof(T)));
+  hsize_t n = 1;
+  for (hsize_t x : dims) n *= x;
+  if (n > 0) d.write(data, MemType(data));
+}
+
+void WriteStrings(const H5::Group& g, const std::string& name, const std::vector<std::string>& v) {
+  const std::vector<hsize_t> dims{v.size()};
+  const H5::StrType t = VlenUtf8();
+  H5::DataSet d = g.createDataSet(name, t, Space(dims), Dcpl(dims, sizeof(char*)));
+  std::vector<const char*> p;
+  for (const auto& s : v) p.push_back(s.c_str());
+  if (!p.empty()) d.write(p.data(), t);
+}
+
+// Groups through the C API: the C++ wrapper cannot pass a group creation property list.
+H5::Group CreateGroup(const H5::H5Location& parent, const std::string& name) {
+  const hid_t gcpl = H5Pcreate(H5P_GROUP_CREATE);
+  H5Pset_obj_track_times(gcpl, false);
+  const hid_t id = H5Gcreate2(parent.getId(), name.c_str(), H5P_DEFAULT, gcpl, H5P_DEFAULT);
+  H5Pclose(gcpl);
+  if (id < 0) throw H5::GroupIException("CreateGroup", "H5Gcreate2 failed for " + name);
+  H5Gclose(id);
+  return parent.openGroup(name);
+}
+
+void AttrString(const H5::H5Object& o, const std::string& name, const std::string& value) {
+  const H5::StrType t = VlenUtf8();
+  H5::Attribute a = o.createAttribute(name, t, H5::DataSpace(H5S_SCALAR));
+  a.write(t, value);
+}
+
+void AttrStrings(const H5::H5Object& o, const std::string& name, const std::vector<std::string>& v) {
+  const H5::StrType t = VlenUtf8();
+  const hsize_t n = v.size();
+  H5::Attribute a = o.createAttribute(name, t, H5::DataSpace(1, &n));
+  std::vector<const char*> p;
+  for (const auto& s : v) p.push_back(s.c_str());
+  a.write(t, p.data());
+}
+
+template <class T>
+void AttrScalar(const H5::H5Object& o, const std::string& name, const H5::PredType& file_type, T value) {
+  H5::Attribute a = o.createAttribute(name, file_type, H5::DataSpace(H5S_SCALAR));
+  a.write(MemType(&value), &value);
+}
+
+std::vector<double> Columns(const std::vector<double>& m, int64_t rows, int first, int cols) {
+  std::vector<double> out(static_cast<size_t>(rows * cols));
+  for (int64_t r = 0; r < rows; ++r)
+    std::memcpy(&out[r * cols], &m[r * kObsCols + first], sizeof(double) * cols);
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Reading
+
+enum class Kind { kF64, kU8, kI64 };
+
+const char* KindName(Kind k) { return k == Kind::kF64 ? "float64" : k == Kind::kU8 ? "uint8" : "int64"; }
+
+std::string Describe(const H5::DataType& t) {
+  const H5T_class_t c = t.getClass();
+  const size_t bits = t.getSize() * 8;
+  if (c == H5T_FLOAT) return "float" + std::to_string(bits);
+  if (c == H5T_INTEGER) {
+    const bool sgn = H5Tget_sign(t.getId()) == H5T_SGN_2;
+    return std::string(sgn ? "int" : "uint") + std::to_string(bits);
+  }
+  if (c == H5T_STRING) return "string";
+  return "HDF5 type class " + std::to_string(static_cast<int>(c));
+}
+
+bool Matches(const H5::DataType& t, Kind k) {
+  const H5T_class_t c = t.getClass();
+  switch (k) {
+    case Kind::kF64: return c == H5T_FLOAT && t.getSize() == 8;
+    case Kind::kU8: return c == H5T_INTEGER && t.getSize() == 1 && H5Tget_sign(t.getId()) == H5T_SGN_NONE;
+    case Kind::kI64: return c == H5T_INTEGER && t.getSize() == 8 && H5Tget_sign(t.getId()) == H5T_SGN_2;
+  }
+  return false;
+}
+
+const H5::PredType& MemType(Kind k) {
+  return k == Kind::kF64 ? H5::PredType::NATIVE_DOUBLE : k == Kind::kU8 ? H5::PredType::NATIVE_UINT8
+                                                                        : H5::PredType::NATIVE_INT64;
+}
+
+}  // namespace
+
+// -----------------------------------------------------------------------------------------------
+
+bool NaturalLess(const std::string& a, const std::string& b) {
+  size_t i = 0, j = 0;
+  while (i < a.size() && j < b.size()) {
+    const bool da = std::isdigit(static_cast<unsigned char>(a[i])), db = std::isdigit(static_cast<unsigned char>(b[j]));
+    if (da && db) {
+      size_t ie = i, je = j;
+      while (ie < a.size() && std::isdigit(static_cast<unsigned char>(a[ie]))) ++ie;
+      while (je < b.size() && std::isdigit(static_cast<unsigned char>(b[je]))) ++je;
+      // Compare the numbers by value: strip leading zeros, then by length, then digit by digit.
+      size_t is = i, js = j;
+      while (is + 1 < ie && a[is] == '0') ++is;
+      while (js + 1 < je && b[js] == '0') ++js;
+      if (ie - is != je - js) return ie - is < je - js;
+      const int c = a.compare(is, ie - is, b, js, je - js);
+      if (c != 0) return c < 0;
+      if (ie - i != je - j) return ie - i < je - j;
+      i = ie, j = je;
+    } else {
+      if (a[i] != b[j]) return a[i] < b[j];
+      ++i, ++j;
+    }
+  }
+  return a.size() - i < b.size() - j;
+}
+
+const Episode* Dataset::Find(const std::string& name) const {
+  for (const auto& e : episodes)
+    if (e.name == name) return &e;
+  return nullptr;
+}
+
+void ValidateInfo(const DatasetInfo& info, const std::string& where) {
+  if (!Kinds().count(info.kind)) Fail(where, "kind: '" + info.kind + "' is not one of expert, play, random");
+  const std::string env = JsonChecker(info.env_json).Check();
+  if (!env.empty()) Fail(where, "env_args: " + env);
+  const std::string cfg = JsonChecker(info.config_json).Check();
+  if (!cfg.empty()) Fail(where, "config: " + cfg);
+  if (!(std::isfinite(info.control_hz) && info.control_hz > 0)) Fail(where, "control_hz: " + Num(info.control_hz) + " is not a positive number");
+  if (!(std::isfinite(info.physics_hz) && info.physics_hz > 0)) Fail(where, "physics_hz: " + Num(info.physics_hz) + " is not a positive number");
+  if (info.obs_names.size() != kObsCols)
+    Fail(where, "obs_names: expected " + std::to_string(kObsCols) + " names, got " + std::to_string(info.obs_names.size()));
+  if (info.action_names.size() != kActionCols)
+    Fail(where, "action_names: expected " + std::to_string(kActionCols) + " names, got " + std::to_string(info.action_names.size()));
+}
+
+void ValidateEpisode(const Episode& e, const std::string& where, const std::string& kind) {
+  const int64_t n = e.num_samples;
+  if (!ValidName(e.name)) throw Error(where + ": '" + e.name + "' is not a valid episode name");
+  if (n < 1) throw Error(where + ": num_samples is " + std::to_string(n) + ", expected at least 1");
+  auto size = [&](size_t got, int64_t cols, const char* what) {
+    if (got != static_cast<size_t>(n * cols))
+      throw Error(where + "/" + what + ": expected " + std::to_string(n) + (cols > 1 ? " x " + std::to_string(cols) : "") +
+                  " values (" + std::to_string(n * cols) + "), got " + std::to_string(got));
+  };
+  size(e.actions.size(), kActionCols, "actions");
+  size(e.obs_state.size(), kObsCols, "obs/state");
+  size(e.next_obs_state.size(), kObsCols, "next_obs/state");
+  size(e.lights.size(), kLightCols, "obs/lights");
+  size(e.rewards.size(), 1, "rewards");
+  size(e.dones.size(), 1, "dones");
+  CheckFinite(e.actions, kActionCols, where + "/actions");
+  CheckFinite(e.obs_state, kObsCols, where + "/obs/state");
+  CheckFinite(e.next_obs_state, kObsCols, where + "/next_obs/state");
+  CheckFinite(e.rewards, 1, where + "/rewards");
+  CheckFlags(e.lights, kLightCols, where + "/obs/lights");
+  CheckFlags(e.dones, 1, where + "/dones");
+  if (e.dones.back() != 1) throw Error(where + "/dones: the last step is not done (robomimic's convention: 1 at the end)");
+  const size_t k = e.keyframe_steps.size();
+  if (k == 0) throw Error(where + "/states/keyframe_steps: empty, expected at least the state at step 0");
+  if (e.keyframe_states.size() != k)
+    throw Error(where + "/states: " + std::to_string(k) + " keyframe steps but " + std::to_string(e.keyframe_states.size()) +
+                " keyframe states");
+  if (e.keyframe_steps[0] != 0)
+    throw Error(where + "/states/keyframe_steps: the first is " + std::to_string(e.keyframe_steps[0]) + ", expected 0");
+  for (size_t i = 0; i < k; ++i) {
+    const int64_t s = e.keyframe_steps[i];
+    if (i > 0 && s <= e.keyframe_steps[i - 1])
+      throw Error(where + "/states/keyframe_steps: [" + std::to_string(i) + "] = " + std::to_string(s) +
+                  " does not increase (previous " + std::to_string(e.keyframe_steps[i - 1]) + ")");
+    if (s > n)
+      throw Error(where + "/states/keyframe_steps: [" + std::to_string(i) + "] = " + std::to_string(s) +
+                  " is beyond the episode (num_samples " + std::to_string(n) + ")");
+    if (e.keyframe_states[i].empty()) throw Error(where + "/states/bytes: keyframe " + std::to_string(i) + " is empty");
+  }
+  if (kind == "expert" && e.task.empty()) throw Error(where + ": an expert episode needs a task");
+}
+
+// ---------------------------------------------------------------------------------------------
+// DatasetWriter
+
+struct DatasetWriter::Impl {
+  H5::H5File file;
+  H5::Group data;
+  bool open = false;
+};
+
+DatasetWriter::DatasetWriter(const std::string& path, const DatasetInfo& info)
+    : path_(path), tmp_(path + ".tmp-" + std::to_string(::getpid())), kind_(info.kind), impl_(new Impl) {
+  H5::Exception::dontPrint();
+  ValidateInfo(info, path);
+  try {
+    H5::FileCreatPropList fcpl;
+    H5Pset_obj_track_times(fcpl.getId(), false);  // the root group
+    fcpl.setUserblock(kUserBlock);                 // room for the seal (see WriteUserBlock)
+    // The 1.10 file format, pinned: its chunk indexes (single chunk, fixed array) are a fraction of
+    // the 1.8 B-trees for the many small datasets of a demo file (62 vs 155 KB for 2 x 40 steps),
+    // and a pinned upper bound keeps newer libraries writing the same bytes. Readable by
+    // HDF5 >= 1.10 (h5py >= 2.7 built against it).
+    H5::FileAccPropList fapl;
+    H5Pset_libver_bounds(fapl.getId(), H5F_LIBVER_V110, H5F_LIBVER_V110);
+    impl_->file = H5::H5File(tmp_, H5F_ACC_TRUNC, fcpl, fapl);
+    impl_->open = true;
+    WriteUserBlock(tmp_, std::string(kSealMagic) + "unsealed\n", path_);
+    impl_->data = CreateGroup(impl_->file, "data");
+    const H5::Group& d = impl_->data;
+    AttrString(d, "env_args", info.env_json);
+    AttrString(d, "kind", info.kind);
+    AttrScalar<uint64_t>(d, "seed", H5::PredType::STD_U64LE, info.seed);
+    AttrScalar<double>(d, "control_hz", H5::PredType::IEEE_F64LE, info.control_hz);
+    AttrScalar<double>(d, "physics_hz", H5::PredType::IEEE_F64LE, info.physics_hz);
+    AttrString(d, "model_hash", HexDigest(info.model_hash));
+    AttrString(d, "git", info.git);
+    AttrString(d, "config", info.config_json);
+    AttrStrings(d, "obs_names", info.obs_names);
+    AttrStrings(d, "action_names", info.action_names);
+  } catch (const H5::Exception& e) {
+    impl_.reset();
+    std::remove(tmp_.c_str());
+    Fail(path_, "cannot create " + tmp_ + " (" + Detail(e) + ")");
+  }
+}
+
+DatasetWriter::~DatasetWriter() {
+  if (impl_ && impl_->open) {
+    try {
+      impl_->data.close();
+      impl_->file.close();
+    } catch (...) {
+    }
+    std::remove(tmp_.c_str());
+  }
+}
+
+void DatasetWriter::Add(const Episode& e) {
+  if (!impl_ || !impl_->open) Fail(path_, "writer already finished");
+  const std::string where = path_ + ": /data/" + e.name;
+  ValidateEpisode(e, where, kind_);
+  if (std::find(names_.begin(), names_.end(), e.name) != names_.end()) throw Error(where + ": duplicate episode name");
+  try {
+    const hsize_t n = static_cast<hsize_t>(e.num_samples);
+    H5::Group g = CreateGroup(impl_->data, e.name);
+    AttrScalar<int64_t>(g, "num_samples", H5::PredType::STD_I64LE, e.num_samples);
+    AttrScalar<uint64_t>(g, "seed", H5::PredType::STD_U64LE, e.seed);
+    if (!e.task.empty() || kind_ == "expert") AttrString(g, "task", e.task);
+    WriteArray(g, "actions", e.actions.data(), {n, kActionCols});
+    H5::Group obs = CreateGroup(g, "obs");
+    WriteArray(obs, "state", e.obs_state.data(), {n, kObsCols});
+    for (const ObsKey& k : kObsKeys) {
+      const std::vector<double> c = Columns(e.obs_state, e.num_samples, k.first, k.cols);
+      WriteArray(obs, k.name, c.data(), {n, static_cast<hsize_t>(k.cols)});
+    }
+    WriteArray(obs, "lights", e.lights.data(), {n, kLightCols});
+    H5::Group next = CreateGroup(g, "next_obs");
+    WriteArray(next, "state", e.next_obs_state.data(), {n, kObsCols});
+    WriteArray(g, "rewards", e.rewards.data(), {n});
+    WriteArray(g, "dones", e.dones.data(), {n});
+    H5::Group st = CreateGroup(g, "states");
+    const hsize_t k = e.keyframe_steps.size();
+    WriteArray(st, "keyframe_steps", e.keyframe_steps.data(), {k});
+    std::vector<int64_t> offsets{0};
+    size_t bytes = 0;
+    for (const auto& s : e.keyframe_states) offsets.push_back(static_cast<int64_t>(bytes += s.size()));
+    std::vector<uint8_t> all;
+    all.reserve(bytes);
+    for (const auto& s : e.keyframe_states) all.insert(all.end(), s.begin(), s.end());
+    WriteArray(st, "bytes", all.data(), {all.size()});
+    WriteArray(st, "offsets", offsets.data(), {offsets.size()});
+  } catch (const H5::Exception& ex) {
+    throw Error(where + ": write failed (" + Detail(ex) + ")");
+  }
+  names_.push_back(e.name);
+  total_ += e.num_samples;
+}
+
+void DatasetWriter::Finish(const Masks& masks) {
+  if (!impl_ || !impl_->open) Fail(path_, "writer already finished");
+  for (const auto& [split, list] : masks) {
+    if (!ValidName(split)) Fail(path_, "/mask/" + split + ": not a valid split name");
+    std::set<std::string> seen;
+    for (const auto& n : list) {
+      if (std::find(names_.begin(), names_.end(), n) == names_.end())
+        Fail(path_, "/mask/" + split + ": names episode '" + n + "', which was not written");
+      if (!seen.insert(n).second) Fail(path_, "/mask/" + split + ": names episode '" + n + "' twice");
+    }
+  }
+  try {
+    AttrScalar<int64_t>(impl_->data, "total", H5::PredType::STD_I64LE, total_);
+    if (!masks.empty()) {
+      H5::Group m = CreateGroup(impl_->file, "mask");
+      for (const auto& [split, list] : masks) WriteStrings(m, split, list);
+    }
+    impl_->data.close();
+    impl_->file.close();
+    impl_->open = false;
+  } catch (const H5::Exception& ex) {
+    Fail(path_, "write failed (" + Detail(ex) + ")");
+  }
+  Seal(tmp_, path_);
+  // Make the bytes durable before the name appears.
+  const int fd = ::open(tmp_.c_str(), O_RDONLY);
+  if (fd < 0 || ::fsync(fd) != 0) {
+    if (fd >= 0) ::close(fd);
+    std::remove(tmp_.c_str());
+    Fail(path_, std::string("cannot sync the temporary file: ") + std::strerror(errno));
+  }
+  ::close(fd);
+  if (std::rename(tmp_.c_str(), path_.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
+    std::remove(tmp_.c_str());
+    Fail(path_, "cannot rename " + tmp_ + " into place: " + why);
+  }
+}
+
+void WriteDataset(const std::string& path, const DatasetInfo& info, const std::vector<Episode>& episodes,
+                  const Masks& masks) {
+  DatasetWriter w(path, info);
+  for (const auto& e : episodes) w.Add(e);
+  w.Finish(masks);
+}
+
+// ---------------------------------------------------------------------------------------------
+// DatasetReader
+
+struct DatasetReader::Impl {
+  std::string file;
+  H5::H5File h5;
+  mutable std::string object = "/";  // what is being read, for messages
+
+  [[noreturn]] void Bad(const std::string& obj, const std::string& what) const { Fail(file, obj + ": " + what); }
+
+  // Checks that every component of `path` (absolute) exists; the last one must be of `type`.
+  void Require(const std::string& path, H5O_type_t type) const {
+    object = path;
+    std::string sofar;
+    size_t pos = 1;
+    while (pos <= path.size()) {
+      size_t slash = path.find('/', pos);
+      if (slash == std::string::npos) slash = path.size();
+      sofar += "/" + path.substr(pos, slash - pos);
+      const htri_t ex = H5Lexists(h5.getId(), sofar.c_str(), H5P_DEFAULT);
+      if (ex < 0) Bad(sofar, "unreadable (truncated or damaged file?)");
+      if (ex == 0) Bad(sofar, "missing");
+      const bool last = slash == path.size();
+      H5O_info_t oi;
+      if (H5Oget_info_by_name(h5.getId(), sofar.c_str(), &oi, H5P_DEFAULT) < 0)
+        Bad(sofar, "unreadable (truncated or damaged file?)");
+      const H5O_type_t want = last ? type : H5O_TYPE_GROUP;
+      if (oi.type != want) Bad(sofar, want == H5O_TYPE_GROUP ? "expected a group, found another object" : "expected a dataset, found another object");
+      pos = slash + 1;
+    }
+  }
+
+  bool Exists(const std::string& path) const {
+    const htri_t ex = H5Lexists(h5.getId(), path.c_str(), H5P_DEFAULT);
+    return ex > 0;
+  }
+
+  // Reads a dataset of `kind` whose dims must equal `want` (-1 = any; the actual size is returned).
+  template <class T>
+  std::vector<T> Array(const std::string& path, Kind kind, std::vector<int64_t> want, std::vector<hsize_t>* got_dims = nullptr) const {
+    Require(path, H5O_TYPE_DATASET);
+    H5::DataSet d = h5.openDataSet(path);
+    const H5::DataSpace sp = d.getSpace();
+    std::vector<hsize_t> dims(sp.getSimpleExtentNdims());
+    if (!dims.empty()) sp.getSimpleExtentDims(dims.data());
+    bool ok = dims.size() == want.size();
+    for (size_t i = 0; ok && i < dims.size(); ++i) ok = want[i] < 0 || dims[i] == static_cast<hsize_t>(want[i]);
+    if (!ok) {
+      std::string ws;
+      for (size_t i = 0; i < want.size(); ++i) ws += (i ? " x " : "") + (want[i] < 0 ? std::string("any") : std::to_string(want[i]));
+      Bad(path, "expected " + ws + ", got " + Dims(dims));
+    }
+    const H5::DataType t = d.getDataType();
+    if (!Matches(t, kind)) Bad(path, std::string("expected ") + KindName(kind) + ", got " + Describe(t));
+    hsize_t n = 1;
+    for (hsize_t x : dims) n *= x;
+    std::vector<T> out(n);
+    if (n > 0) d.read(out.data(), MemType(kind));
+    if (got_dims) *got_dims = dims;
+    return out;
+  }
+
+  std::vector<std::string> StringArray(const std::string& path) const {
+    Require(path, H5O_TYPE_DATASET);
+    H5::DataSet d = h5.openDataSet(path);
+    const H5::DataSpace sp = d.getSpace();
+    if (sp.getSimpleExtentNdims() != 1) Bad(path, "expected a 1-D array of strings");
+    const H5::DataType t = d.getDataType();
+    if (t.getClass() != H5T_STRING || !H5Tis_variable_str(t.getId()))
+      Bad(path, "expected variable-length strings, got " + Describe(t));
+    hsize_t n = 0;
+    sp.getSimpleExtentDims(&n);
+    std::vector<char*> p(n, nullptr);
+    const H5::StrType mt = VlenUtf8();
+    if (n > 0) d.read(p.data(), mt);
+    std::vector<std::string> out;
+    for (char* s : p) out.emplace_back(s ? s : "");
+    if (n > 0) H5Dvlen_reclaim(mt.getId(), sp.getId(), H5P_DEFAULT, p.data());
+    return out;
+  }
+
+  H5::Attribute Attr(const H5::H5Object& o, const std::string& opath, const std::string& name) const {
+    object = opath + " attribute " + name;
+    if (!o.attrExists(name)) Bad(opath, "attribute '" + name + "' missing");
+    return o.openAttribute(name);
+  }
+
+  std::string AttrString(const H5::H5Object& o, const std::string& opath, const std::string& name) const {
+    H5::Attribute a = Attr(o, opath, name);
+    const H5::DataType t = a.getDataType();
+    if (t.getClass() != H5T_STRING) Bad(opath, "attribute '" + name + "': expected a string, got " + Describe(t));
+    if (a.getSpace().getSimpleExtentNpoints() != 1) Bad(opath, "attribute '" + name + "': expected one string");
+    std::string s;
+    a.read(a.getStrType(), s);
+    return s;
+  }
+
+  std::vector<std::string> AttrStrings(const H5::H5Object& o, const std::string& opath, const std::string& name) const {
+    H5::Attribute a = Attr(o, opath, name);
+    const H5::DataType t = a.getDataType();
+    if (t.getClass() != H5T_STRING || !H5Tis_variable_str(t.getId()))
+      Bad(opath, "attribute '" + name + "': expected variable-length strings, got " + Describe(t));
+    const H5::DataSpace sp = a.getSpace();
+    if (sp.getSimpleExtentNdims() != 1) Bad(opath, "attribute '" + name + "': expected a 1-D array of strings");
+    hsize_t n = 0;
+    sp.getSimpleExtentDims(&n);
+    std::vector<char*> p(n, nullptr);
+    const H5::StrType mt = VlenUtf8();
+    if (n > 0) a.read(mt, p.data());
+    std::vector<std::string> out;
+    for (char* s : p) out.emplace_back(s ? s : "");
+    if (n > 0) H5Dvlen_reclaim(mt.getId(), sp.getId(), H5P_DEFAULT, p.data());
+    return out;
+  }
+
+  template <class T>
+  T AttrNumber(const H5::H5Object& o, const std::string& opath, const std::string& name, H5T_class_t cls) const {
+    H5::Attribute a = Attr(o, opath, name);
+    const H5::DataType t = a.getDataType();
+    if (t.getClass() != cls)
+      Bad(opath, "attribute '" + name + "': expected " + (cls == H5T_FLOAT ? "a float" : "an integer") + ", got " + Describe(t));
+    if (a.getSpace().getSimpleExtentNpoints() != 1) Bad(opath, "attribute '" + name + "': expected one number");
+    T v{};
+    a.read(MemType(&v), &v);
+    return v;
+  }
+};
+
+void Seal(const std::string& file, const std::string& where) {
+  uint64_t hash = 0, size = 0;
+  if (!HashContent(file, &hash, &size)) Fail(where, "cannot read back " + file + " to seal it");
+  WriteUserBlock(file, std::string(kSealMagic) + "sealed fnv1a64=" + HexDigest(hash) + " bytes=" + std::to_string(size) + "\n",
+                 where);
+}
+
+DatasetReader::DatasetReader(const std::string& path) : path_(path), impl_(new Impl) {
+  H5::Exception::dontPrint();
+  Impl& m = *impl_;
+  m.file = path;
+  struct stat st;
+  if (::stat(path.c_str(), &st) != 0) Fail(path, std::string("cannot open: ") + std::strerror(errno));
+  if (!S_ISREG(st.st_mode)) Fail(path, "not a regular file");
+  // The seal, if there is one (files from other programs have none: HDF5's checks only).
+  {
+    std::string head(kUserBlock, '\0');
+    FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f) Fail(path, std::string("cannot open: ") + std::strerror(errno));
+    head.resize(std::fread(head.data(), 1, head.size(), f));
+    std::fclose(f);
+    if (head.compare(0, std::strlen(kSealMagic), kSealMagic) == 0) {
+      const std::string line = head.substr(0, head.find_first_of("\n\0"));
+      char hex[17] = {0};
+      unsigned long long bytes = 0;
+      if (line == std::string(kSealMagic) + "unsealed")
+        Fail(path, "not a readable HDF5 file (unfinished: its writer stopped before completing it)");
+      if (std::sscanf(line.c_str(), "PGDATASET1 sealed fnv1a64=%16[0-9a-f] bytes=%llu", hex, &bytes) != 2 ||
+          std::strlen(hex) != 16)
+        Fail(path, "not a readable HDF5 file (damaged header: '" + line.substr(0, 60) + "')");
+      const unsigned long long have = static_cast<unsigned long long>(st.st_size);
+      const std::string edited = "; learning::Seal() re-seals a file edited on purpose)";
+      if (have < bytes)
+        Fail(path, "not a readable HDF5 file (truncated: " + std::to_string(have) + " bytes, the writer sealed " +
+                       std::to_string(bytes) + ")");
+      if (have > bytes)
+        Fail(path, "not a readable HDF5 file (damaged, or modified after it was written: " + std::to_string(have) +
+                       " bytes, the writer sealed " + std::to_string(bytes) + edited);
+      uint64_t hash = 0, size = 0;
+      if (!HashContent(path, &hash, &size)) Fail(path, std::string("read error: ") + std::strerror(errno));
+      if (HexDigest(hash) != hex)
+        Fail(path, "not a readable HDF5 file (damaged, or modified after it was written: content checksum mismatch" + edited);
+    }
+  }
+  const htri_t is = H5Fis_hdf5(path.c_str());
+  if (is <= 0) Fail(path, "not a readable HDF5 file (no HDF5 signature)");
+  try {
+    m.h5 = H5::H5File(path, H5F_ACC_RDONLY);
+  } catch (const H5::Exception& e) {
+    Fail(path, "not a readable HDF5 file (truncated or damaged: " + Detail(e) + ")");
+  }
+  try {
+    m.Require("/data", H5O_TYPE_GROUP);
+    H5::Group d = m.h5.openGroup("/data");
+    info_.env_json = m.AttrString(d, "/data", "env_args");
+    info_.kind = m.AttrString(d, "/data", "kind");
+    info_.seed = m.AttrNumber<uint64_t>(d, "/data", "seed", H5T_INTEGER);
+    info_.control_hz = m.AttrNumber<double>(d, "/data", "control_hz", H5T_FLOAT);
+    info_.physics_hz = m.AttrNumber<double>(d, "/data", "physics_hz", H5T_FLOAT);
+    const std::string hash = m.AttrString(d, "/data", "model_hash");
+    if (hash.size() != 16 || hash.find_first_not_of("0123456789abcdef") != std::string::npos)
+      m.Bad("/data", "attribute 'model_hash': '" + hash + "' is not 16 lowercase hex digits");
+    info_.model_hash = std::stoull(hash, nullptr, 16);
+    info_.git = m.AttrString(d, "/data", "git");
+    info_.config_json = m.AttrString(d, "/data", "config");
+    info_.obs_names = m.AttrStrings(d, "/data", "obs_names");
+    info_.action_names = m.AttrStrings(d, "/data", "action_names");
+    total_ = m.AttrNumber<int64_t>(d, "/data", "total", H5T_INTEGER);
+    ValidateInfo(info_, path + ": /data");
+
+    // Episodes.
+    m.object = "/data";
+    const hsize_t count = d.getNumObjs();
+    for (hsize_t i = 0; i < count; ++i) {
+      const std::string name = d.getObjnameByIdx(i);
+      const std::string ep = "/data/" + name;
+      m.Require(ep, H5O_TYPE_GROUP);
+      H5::Group g = m.h5.openGroup(ep);
+      const int64_t n = m.AttrNumber<int64_t>(g, ep, "num_samples", H5T_INTEGER);
+      if (n < 1) m.Bad(ep, "attribute 'num_samples' is " + std::to_string(n) + ", expected at least 1");
+      names_.push_back(name);
+      num_samples_[name] = n;
+    }
+    std::sort(names_.begin(), names_.end(), NaturalLess);
+    int64_t sum = 0;
+    for (const auto& [name, n] : num_samples_) sum += n;
+    if (sum != total_)
+      m.Bad("/data", "attribute 'total' is " + std::to_string(total_) + " but the episodes hold " + std::to_string(sum) + " samples");
+
+    // Masks.
+    if (m.Exists("/mask")) {
+      m.Require("/mask", H5O_TYPE_GROUP);
+      H5::Group g = m.h5.openGroup("/mask");
+      const hsize_t nm = g.getNumObjs();
+      for (hsize_t i = 0; i < nm; ++i) {
+        const std::string split = g.getObjnameByIdx(i);
+        const std::string mp = "/mask/" + split;
+        std::vector<std::string> list = m.StringArray(mp);
+        std::set<std::string> seen;
+        for (const auto& e : list) {
+          if (!num_samples_.count(e)) m.Bad(mp, "names episode '" + e + "', which is not in /data");
+          if (!seen.insert(e).second) m.Bad(mp, "names episode '" + e + "' twice");
+        }
+        masks_[split] = std::move(list);
+      }
+    }
+  } catch (const H5::Exception& e) {
+    m.Bad(m.object, "unreadable (" + Detail(e) + "; truncated or damaged file?)");
+  }
+}
+
+DatasetReader::~DatasetReader() = default;
+
+bool DatasetReader::Has(const std::string& name) const { return num_samples_.count(name) > 0; }
+
+int64_t DatasetReader::NumSamples(const std::string& name) const {
+  const auto it = num_samples_.find(name);
+  if (it == num_samples_.end()) Fail(path_, "/data/" + name + ": no such episode");
+  return it->second;
+}
+
+Episode DatasetReader::ReadObservations(const std::string& name) const {
+  const Impl& m = *impl_;
+  Episode e;
+  e.name = name;
+  e.num_samples = NumSamples(name);
+  const std::string ep = "/data/" + name;
+  try {
+    e.obs_state = m.Array<double>(ep + "/obs/state", Kind::kF64, {e.num_samples, kObsCols});
+    e.next_obs_state = m.Array<double>(ep + "/next_obs/state", Kind::kF64, {e.num_samples, kObsCols});
+  } catch (const H5::Exception& ex) {
+    m.Bad(m.object, "unreadable (" + Detail(ex) + "; truncated or damaged file?)");
+  }
+  CheckFinite(e.obs_state, kObsCols, path_ + ": " + ep + "/obs/state", info_.obs_names);
+  CheckFinite(e.next_obs_state, kObsCols, path_ + ": " + ep + "/next_obs/state", info_.obs_names);
+  return e;
+}
+
+Episode DatasetReader::Read(const std::string& name) const {
+  const Impl& m = *impl_;
+  Episode e;
+  e.name = name;
+  e.num_samples = NumSamples(name);
+  const int64_t n = e.num_samples;
+  const std::string ep = "/data/" + name;
+  try {
+    H5::Group g = m.h5.openGroup(ep);
+    e.seed = m.AttrNumber<uint64_t>(g, ep, "seed", H5T_INTEGER);
+    if (info_.kind == "expert" || g.attrExists("task")) e.task = m.AttrString(g, ep, "task");
+    e.actions = m.Array<double>(ep + "/actions", Kind::kF64, {n, kActionCols});
+    e.obs_state = m.Array<double>(ep + "/obs/state", Kind::kF64, {n, kObsCols});
+    CheckFinite(e.obs_state, kObsCols, path_ + ": " + ep + "/obs/state", info_.obs_names);
+    for (const ObsKey& k : kObsKeys) {
+      const std::string kp = ep + "/obs/" + k.name;
+      const std::vector<double> v = m.Array<double>(kp, Kind::kF64, {n, k.cols});
+      const std::vector<double> want = Columns(e.obs_state, n, k.first, k.cols);
+      if (std::memcmp(v.data(), want.data(), v.size() * sizeof(double)) != 0) {
+        size_t i = 0;
+        while (std::memcmp(&v[i], &want[i], sizeof(double)) == 0) ++i;
+        m.Bad(kp, "row " + std::to_string(i / k.cols) + " differs from obs/state column " +
+                      std::to_string(k.first + i % k.cols) + " (" + Num(v[i]) + " vs " + Num(want[i]) + ")");
+      }
+    }
+    e.lights = m.Array<uint8_t>(ep + "/obs/lights", Kind::kU8, {n, kLightCols});
+    e.next_obs_state = m.Array<double>(ep + "/next_obs/state", Kind::kF64, {n, kObsCols});
+    CheckFinite(e.next_obs_state, kObsCols, path_ + ": " + ep + "/next_obs/state", info_.obs_names);
+    CheckFinite(e.actions, kActionCols, path_ + ": " + ep + "/actions", info_.action_names);
+    e.rewards = m.Array<double>(ep + "/rewards", Kind::kF64, {n});
+    e.dones = m.Array<uint8_t>(ep + "/dones", Kind::kU8, {n});
+    std::vector<hsize_t> kd;
+    e.keyframe_steps = m.Array<int64_t>(ep + "/states/keyframe_steps", Kind::kI64, {-1}, &kd);
+    const int64_t k = static_cast<int64_t>(kd[0]);
+    std::vector<hsize_t> bd;
+    const std::vector<uint8_t> bytes = m.Array<uint8_t>(ep + "/states/bytes", Kind::kU8, {-1}, &bd);
+    const std::vector<int64_t> off = m.Array<int64_t>(ep + "/states/offsets", Kind::kI64, {k + 1});
+    const std::string op = ep + "/states/offsets";
+    if (off[0] != 0) m.Bad(op, "the first offset is " + std::to_string(off[0]) + ", expected 0");
+    for (int64_t i = 1; i <= k; ++i)
+      if (off[i] <= off[i - 1])
+        m.Bad(op, "offsets[" + std::to_string(i) + "] = " + std::to_string(off[i]) + " does not exceed offsets[" +
+                      std::to_string(i - 1) + "] = " + std::to_string(off[i - 1]));
+    if (off[k] != static_cast<int64_t>(bytes.size()))
+      m.Bad(op, "the last offset is " + std::to_string(off[k]) + " but states/bytes holds " + std::to_string(bytes.size()) + " bytes");
+    for (int64_t i = 0; i < k; ++i) e.keyframe_states.emplace_back(bytes.begin() + off[i], bytes.begin() + off[i + 1]);
+  } catch (const H5::Exception& ex) {
+    m.Bad(m.object, "unreadable (" + Detail(ex) + "; truncated or damaged file?)");
+  }
+  ValidateEpisode(e, path_ + ": " + ep, info_.kind);
+  return e;
+}
+
+Dataset ReadDataset(const std::string& path) {
+  DatasetReader r(path);
+  Dataset d;
+  d.path = path;
+  d.info = r.info();
+  d.masks = r.masks();
+  d.total = r.total();
+  for (const auto& n : r.episode_names()) d.episodes.push_back(r.Read(n));
+  return d;
+}
+
+}  // namespace pg::learning
