@@ -24,6 +24,7 @@ find_package(urdfdom REQUIRED)
 pkg_check_modules(CONSOLE_BRIDGE REQUIRED IMPORTED_TARGET console_bridge)
 find_package(assimp REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
 
 option(PG_BUILD_TESTS "Build the tests" ON)
 option(PG_BUILD_BENCHMARKS "Build the benchmarks" ON)
@@ -52,8 +53,28 @@ add_library(pg_robot
   robot/script.cpp)
 target_link_libraries(pg_robot PUBLIC pg_physics)
 
+# --- tasks: the 18 tasks (checkers, samplers, experts) and the scripted play operator --------
+add_library(pg_tasks
+  tasks/tasks.cpp
+  tasks/experts.cpp
+  tasks/operator.cpp
+  tasks/play.cpp)
+target_link_libraries(pg_tasks PUBLIC pg_robot)
+
+# The commit the binaries are built from, recorded in every dataset and run directory.
+execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+                OUTPUT_VARIABLE PG_GIT_HASH OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+execute_process(COMMAND git status --porcelain --untracked-files=no WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+                OUTPUT_VARIABLE PG_GIT_DIRTY OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT PG_GIT_HASH)
+  set(PG_GIT_HASH "unknown")
+elseif(PG_GIT_DIRTY)
+  set(PG_GIT_HASH "${PG_GIT_HASH}-dirty")
+endif()
+
 # --- apps --------------------------------------------------------------------------------------
 add_library(pg_apps_common apps/common.cpp)
+set_source_files_properties(apps/common.cpp PROPERTIES COMPILE_DEFINITIONS PG_GIT_HASH="${PG_GIT_HASH}")
 target_link_libraries(pg_apps_common PUBLIC pg_robot)
 
 add_executable(pg-sim apps/pg_sim.cpp)
@@ -65,6 +86,9 @@ add_subdirectory(render)
 # --- learning: HDF5 datasets, episode recording/replay, coverage (learning/CMakeLists.txt) ----
 add_subdirectory(learning)
 target_link_libraries(pg-sim PRIVATE pg_record)
+
+add_executable(pg-collect apps/pg_collect.cpp)
+target_link_libraries(pg-collect PRIVATE pg_tasks pg_record CLI11::CLI11 Threads::Threads)
 
 if(PG_BUILD_TESTS)
   enable_testing()

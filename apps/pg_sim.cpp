@@ -30,6 +30,7 @@ struct Options {
   std::string video;   // render every control step into this .mp4
   std::string frames;  // ... and/or into this directory of PNGs
   int size = 128;      // rendered image size (square)
+  std::string write_actions;
   std::string replay;   // dataset file: re-simulate one of its episodes
   std::string episode;  // ... this one
   bool verify = false;  // ... and compare with what is stored, bitwise
@@ -148,6 +149,8 @@ int SimMain(int argc, char** argv) {
   app.add_option("--frames", opt.frames, "Render the initial state and every control step into DIR/frame_NNNNNN.png");
   app.add_option("--size", opt.size, "Rendered image size in pixels (square)")->capture_default_str()
       ->check(CLI::Range(1, 4096));
+  app.add_option("--write-actions", opt.write_actions, "Also write the action sequence to this CSV file "
+                 "(e.g. to edit a built-in script)");
   auto* replay = app.add_option("--replay", opt.replay, "Dataset file (.h5): restore an episode's first keyframe "
                                  "and re-simulate its stored actions (needs --episode)");
   auto* episode = app.add_option("--episode", opt.episode, "Episode of --replay, e.g. demo_0");
@@ -183,6 +186,7 @@ int SimMain(int argc, char** argv) {
     seq = robot::Interpolate(controller.HoldAction(initial), robot::Script(opt.script.empty() ? "tour" : opt.script),
                              model->control_hz);
   }
+  if (!opt.write_actions.empty()) apps::WriteActionCsv(opt.write_actions, seq);
   int64_t n = static_cast<int64_t>(seq.size());
   if (opt.steps >= 0 && opt.steps < n) n = opt.steps;
 

@@ -404,7 +404,7 @@ def bin_urdf():
 def floor_urdf():
     mats = {"floor": (0.55, 0.57, 0.60, 1)}
     s = '<?xml version="1.0"?>\n<robot name="playground_floor">\n' + materials(mats)
-    size, c = (4.0, 4.0, 0.05), (0, 0, -0.025)
+    size, c = (20.0, 20.0, 0.05), (0, 0, -0.025)
     s += link("floor", inertial(1.0, c, (1, 1, 1)) + visual(("box", size), c, "floor")
               + collision(("box", size), c))
     s += "</robot>\n"

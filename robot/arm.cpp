@@ -38,6 +38,7 @@ Arm::Arm(const scene::Model& model) {
   lower_.resize(n);
   upper_.resize(n);
   home_.resize(n);
+  max_velocity_.resize(n);
   for (int l : chain) {
     Step s;
     s.origin = body.links[l].joint_origin;
@@ -58,6 +59,7 @@ Arm::Arm(const scene::Model& model) {
     lower_[j] = l.lower;
     upper_[j] = l.upper;
     home_[j] = rs.home[j];
+    max_velocity_[j] = l.velocity > 0 ? l.velocity : 1e9;
     dof_index_.push_back(l.dof);
     joints_.push_back(j);
   }

@@ -42,6 +42,7 @@ class Arm {
   const Eigen::VectorXd& lower() const { return lower_; }
   const Eigen::VectorXd& upper() const { return upper_; }
   const Eigen::VectorXd& home() const { return home_; }
+  const Eigen::VectorXd& max_velocity() const { return max_velocity_; }  // rad/s, from the URDF
   // State::q indices of the arm joints and the two fingers.
   const std::vector<int>& dof_index() const { return dof_index_; }
   const std::array<int, 2>& finger_dof() const { return finger_dof_; }
@@ -70,7 +71,7 @@ class Arm {
   std::vector<Step> path_;
   std::vector<int> joints_;
   Eigen::Vector3d tcp_offset_;
-  Eigen::VectorXd lower_, upper_, home_;
+  Eigen::VectorXd lower_, upper_, home_, max_velocity_;
   std::vector<int> dof_index_, motor_index_;
   std::array<int, 2> finger_dof_{}, finger_motor_{};
 };

@@ -32,6 +32,7 @@ std::string FormatAction(const Action& a) {
 
 Controller::Controller(std::shared_ptr<const scene::Model> model) : model_(std::move(model)), arm_(*model_) {
   const scene::Model& m = *model_;
+  for (int k = 0; k < 2; ++k) finger_velocity_[k] = m.link(m.robot.fingers[k]).velocity;
   block_ = m.FreeIndex("block");
   block_body_ = m.FindBody("block");
   if (block_ < 0) Fail(m.scene_file, "the observation needs a free body named 'block'");
@@ -78,8 +79,19 @@ void Controller::Apply(physics::World* world, const Action& action) const {
   Eigen::VectorXd seed(arm_.dofs());
   for (int j = 0; j < arm_.dofs(); ++j) seed[j] = world->motor_target(arm_.motor_index()[j]);
   const IkResult ik = arm_.Solve(target, seed);
-  for (int j = 0; j < arm_.dofs(); ++j) world->SetMotorTarget(arm_.motor_index()[j], ik.q[j]);
-  for (int k = 0; k < 2; ++k) world->SetMotorTarget(arm_.finger_motor()[k], a[6 + k]);
+  // Joint targets move at most at the joints' rated speeds (URDF <limit velocity>): a far target
+  // is approached over several control steps instead of being jumped to.
+  const double dt = 1.0 / model_->control_hz;
+  for (int j = 0; j < arm_.dofs(); ++j) {
+    const double step = arm_.max_velocity()[j] * dt;
+    const double q = std::min(seed[j] + step, std::max(seed[j] - step, ik.q[j]));
+    world->SetMotorTarget(arm_.motor_index()[j], q);
+  }
+  for (int k = 0; k < 2; ++k) {
+    const double prev = world->motor_target(arm_.finger_motor()[k]);
+    const double step = finger_velocity_[k] * dt;
+    world->SetMotorTarget(arm_.finger_motor()[k], std::min(prev + step, std::max(prev - step, a[6 + k])));
+  }
 }
 
 void Controller::Step(physics::World* world, const Action& action) const {

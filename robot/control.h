@@ -40,7 +40,8 @@ class Controller {
   const std::shared_ptr<const scene::Model>& model_ptr() const { return model_; }
 
   // Validates the action (throws pg::Error naming the first non-finite element), clips it to
-  // Bounds(), solves IK from the previous arm targets and sets the motor targets.
+  // Bounds(), solves IK from the previous arm targets and sets the motor targets, each moved from
+  // its previous value by at most the joint's rated velocity (URDF) times the control period.
   void Apply(physics::World* world, const Action& action) const;
   // Apply, then Model::substeps physics steps.
   void Step(physics::World* world, const Action& action) const;
@@ -64,6 +65,7 @@ class Controller {
   std::array<int, 3> button_{};        // Model::buttons index of red, green, blue
   std::array<int, 3> button_dof_{};
   std::array<double, 3> button_travel_{};
+  std::array<double, 2> finger_velocity_{};
 };
 
 // "x,y,z" helpers for messages.

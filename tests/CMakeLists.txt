@@ -8,6 +8,7 @@ target_link_libraries(pg_test_main PUBLIC Catch2::Catch2)
 # Paths the tests need: the apps they run as processes, the models, the golden files.
 set(PG_TEST_DEFS
   PG_SIM_EXE="$<TARGET_FILE:pg-sim>"
+  PG_COLLECT_EXE="$<TARGET_FILE:pg-collect>"
   PG_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   PG_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
 
@@ -16,15 +17,17 @@ function(pg_test name)
   target_link_libraries(${name} PRIVATE pg_robot Catch2::Catch2)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE ${PG_TEST_DEFS})
-  add_dependencies(${name} pg-sim)
+  add_dependencies(${name} pg-sim pg-collect)
   catch_discover_tests(${name} TEST_PREFIX "${name}: ")
 endfunction()
 
 pg_test(test_scene scene/load_model_test.cpp)
 pg_test(test_physics physics/state_test.cpp physics/determinism_test.cpp physics/sanity_test.cpp)
 pg_test(test_robot robot/arm_test.cpp robot/control_test.cpp)
-pg_test(test_apps apps/pg_sim_test.cpp apps/common_test.cpp)
-target_link_libraries(test_apps PRIVATE pg_apps_common)
+pg_test(test_tasks tasks/checker_test.cpp)
+target_link_libraries(test_tasks PRIVATE pg_tasks)
+pg_test(test_apps apps/pg_sim_test.cpp apps/common_test.cpp apps/pg_collect_test.cpp)
+target_link_libraries(test_apps PRIVATE pg_apps_common pg_dataset pg_tasks)
 
 # Datasets, recording/replay, coverage.
 add_subdirectory(learning)

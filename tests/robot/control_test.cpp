@@ -47,12 +47,31 @@ TEST_CASE("actions outside the bounds are clipped and counted", "[robot][action]
   CHECK(w.GetState().actions_clipped == 0);
   a[2] = 5.0;   // far above the bounds
   a[6] = -1.0;  // finger below 0
-  c.Step(&w, a);
-  c.Step(&w, a);
+  for (int i = 0; i < 10; ++i) c.Step(&w, a);
   const physics::State s = w.GetState();
-  CHECK(s.actions_clipped == 2);
+  CHECK(s.actions_clipped == 10);
   const auto& fm = c.arm().finger_motor();
   CHECK(s.motor_target[fm[0]] == robot::Bounds().lo[6]);
+}
+
+TEST_CASE("joint targets move no faster than the rated joint velocities", "[robot][action]") {
+  robot::Controller c(test::ShippedModel());
+  physics::World w(c.model_ptr());
+  robot::Action a = c.HoldAction(w.GetState());
+  a[0] += 0.5;  // a far target: IK wants a big jump
+  a[5] = 1.5;
+  const physics::State before = w.GetState();
+  c.Step(&w, a);
+  const physics::State after = w.GetState();
+  const double dt = 1.0 / c.model().control_hz;
+  double biggest = 0;
+  for (int j = 0; j < c.arm().dofs(); ++j) {
+    const int m = c.arm().motor_index()[j];
+    const double moved = std::abs(after.motor_target[m] - before.motor_target[m]);
+    CHECK(moved <= c.arm().max_velocity()[j] * dt + 1e-12);
+    biggest = std::max(biggest, moved / (c.arm().max_velocity()[j] * dt));
+  }
+  CHECK(biggest > 0.99);  // at least one joint was limited
 }
 
 TEST_CASE("the initial end-effector perturbation moves the gripper by the requested distance", "[robot][perturb]") {
