@@ -90,6 +90,11 @@ target_link_libraries(pg-sim PRIVATE pg_record)
 add_executable(pg-collect apps/pg_collect.cpp)
 target_link_libraries(pg-collect PRIVATE pg_tasks pg_record CLI11::CLI11 Threads::Threads)
 
+# pg-render: adds obs/rgb images to a dataset by exact re-simulation; pg-collect --obs rgb renders too.
+add_executable(pg-render apps/pg_render.cpp)
+target_link_libraries(pg-render PRIVATE pg_render pg_record CLI11::CLI11 Threads::Threads)
+target_link_libraries(pg-collect PRIVATE pg_render)
+
 if(PG_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -15,6 +15,7 @@
 
 #include "apps/common.h"
 #include "apps/record.h"
+#include "render/renderer.h"
 #include "scene/error.h"
 #include "scene/hash.h"
 #include "tasks/experts.h"
@@ -59,11 +60,40 @@ struct Common {
   uint64_t seed = 0;
   int threads = 2;
   int64_t keyframe_every = 150;
+  std::string obs = "state";  // "rgb": also obs/rgb, rendered before every action
+  int size = 128;             // image height and width for --obs rgb
 };
 
 struct Worker {
   std::unique_ptr<physics::World> world, scratch;
+  std::unique_ptr<render::Renderer> renderer;  // --obs rgb only
+  render::Image image;
 };
+
+// --obs rgb: one Renderer per worker thread (none for --obs state).
+std::unique_ptr<render::Renderer> MakeRenderer(const Common& c, const std::shared_ptr<const scene::Model>& model) {
+  if (c.obs != "rgb") return nullptr;
+  return std::make_unique<render::Renderer>(model, c.size, c.size);
+}
+
+// --obs rgb: appends the image of the world as it is now (before the next action), from the model's
+// camera, exactly as pg-render renders it from the replay.
+void Capture(Worker& w, std::vector<uint8_t>* rgb) {
+  if (!w.renderer) return;
+  w.renderer->RenderInto(w.world->GetState(), render::CameraSpec::FromModel(w.renderer->model()), &w.image);
+  rgb->insert(rgb->end(), w.image.rgb.begin(), w.image.rgb.end());
+}
+
+// Moves the captured images into the finished episode.
+learning::Episode WithImages(const Worker& w, std::vector<uint8_t>* rgb, learning::Episode e) {
+  if (w.renderer) {
+    e.rgb = std::move(*rgb);
+    e.rgb_height = w.renderer->height();
+    e.rgb_width = w.renderer->width();
+  }
+  rgb->clear();
+  return e;
+}
 
 // The resolved collection config stored in the dataset. --threads is left out on purpose: it
 // cannot change the data, and keeping it would make files from different thread counts differ.
@@ -118,7 +148,7 @@ int Expert(const Common& c, int demos, int val, int test, const std::string& onl
     }
     if (jobs.empty()) break;
     ParallelFor<Worker>(c.threads, static_cast<int64_t>(jobs.size()),
-        [&] { return Worker{std::make_unique<physics::World>(model), std::make_unique<physics::World>(model)}; },
+        [&] { return Worker{std::make_unique<physics::World>(model), std::make_unique<physics::World>(model), MakeRenderer(c, model), {}}; },
         [&](Worker& w, int64_t j) {
           const auto [k, i] = jobs[j];
           const tasks::Task t = task_list[k];
@@ -133,11 +163,15 @@ int Expert(const Common& c, int demos, int val, int test, const std::string& onl
           w.world->SetState(start);
           apps::EpisodeRecorder rec(ctrl, c.keyframe_every);
           rec.Begin(*w.world);
-          for (const auto& a : actions) rec.Step(w.world.get(), a);
+          std::vector<uint8_t> rgb;
+          for (const auto& a : actions) {
+            Capture(w, &rgb);
+            rec.Step(w.world.get(), a);
+          }
           const bool ok = tasks::Success(t, s0, goal, tasks::Snap(ctrl, w.world->GetState()));
           Attempt& at = attempts[k][i];
           at.success = ok;
-          if (ok) at.episode = rec.Finish("", tasks::Name(t), seed, true);
+          if (ok) at.episode = WithImages(w, &rgb, rec.Finish("", tasks::Name(t), seed, true));
           at.done = true;
           if (ok && task_ok[k]++ < need) progress.Update(++collected);
         });
@@ -204,7 +238,7 @@ int Continuous(const std::string& kind, const Common& c, double minutes, double 
   std::atomic<int64_t> done{0};
   apps::Progress progress("pg-collect " + kind, total_steps);
   std::atomic<int64_t> behaviours{0}, lost{0};
-  ParallelFor<Worker>(c.threads, slots, [&] { return Worker{std::make_unique<physics::World>(model), nullptr}; },
+  ParallelFor<Worker>(c.threads, slots, [&] { return Worker{std::make_unique<physics::World>(model), nullptr, MakeRenderer(c, model), {}}; },
       [&](Worker& w, int64_t k) {
         const int64_t steps = std::min(slot_steps, total_steps - k * slot_steps);
         int64_t t = 0;
@@ -216,10 +250,12 @@ int Continuous(const std::string& kind, const Common& c, double minutes, double 
           tasks::PlayGenerator play(ctrl);
           apps::EpisodeRecorder rec(ctrl, c.keyframe_every);
           rec.Begin(*w.world);
+          std::vector<uint8_t> rgb;
           int64_t n = 0;
           bool restart = false;
           while (t < steps && !restart) {
             const robot::Action a = kind == "play" ? play.Next(w.world->GetState(), rng) : tasks::RandomAction(rng);
+            Capture(w, &rgb);
             rec.Step(w.world.get(), a);
             ++t, ++n;
             if (n % 30 == 0) {
@@ -233,7 +269,7 @@ int Continuous(const std::string& kind, const Common& c, double minutes, double 
           }
           done += n % 30;
           behaviours += play.behaviours_started();
-          out[k].push_back(rec.Finish("", "", seed, false));
+          out[k].push_back(WithImages(w, &rgb, rec.Finish("", "", seed, false)));
         }
       });
   progress.Finish();
@@ -273,6 +309,11 @@ int CollectMain(int argc, char** argv) {
     sub->add_option("--scene", c.scene, "Scene file")->capture_default_str();
     sub->add_option("--keyframe-every", c.keyframe_every, "Control steps between stored simulator states")
         ->capture_default_str()->check(CLI::Range(1, 1000000));
+    sub->add_option("--obs", c.obs, "Observations: state, or rgb = state plus obs/rgb camera images (the same bytes as "
+                    "pg-render on a state file; images stay in memory until the file is written, 49 KB per step at 128)")
+        ->capture_default_str()->check(CLI::IsMember({"state", "rgb"}));
+    sub->add_option("--size", c.size, "Image height and width for --obs rgb")->capture_default_str()
+        ->check(CLI::Range(1, 4096));
   };
   int demos = 100, val = 10, test = 10, max_factor = 3;
   std::string only;

@@ -286,6 +286,20 @@ void WriteArray(const H5::Group& g, const std::string& name, const T* data, cons
   if (n > 0) d.write(data, MemType(data));
 }
 
+// N x H x W x 3 uint8 images, one image per chunk (a reader fetching image t decompresses only
+// that image), shuffled and deflated like every other dataset, no object times.
+void WriteImages(const H5::Group& g, const std::string& name, const uint8_t* data, hsize_t n, int h, int w) {
+  const std::vector<hsize_t> dims{n, static_cast<hsize_t>(h), static_cast<hsize_t>(w), 3};
+  const hsize_t chunk[4] = {1, dims[1], dims[2], 3};
+  H5::DSetCreatPropList p;
+  p.setChunk(4, chunk);
+  p.setShuffle();
+  p.setDeflate(4);
+  H5Pset_obj_track_times(p.getId(), false);
+  H5::DataSet d = g.createDataSet(name, FileType(data), Space(dims), p);
+  d.write(data, MemType(data));
+}
+
 void WriteStrings(const H5::Group& g, const std::string& name, const std::vector<std::string>& v) {
   const std::vector<hsize_t> dims{v.size()};
   const H5::StrType t = VlenUtf8();
@@ -457,6 +471,17 @@ void ValidateEpisode(const Episode& e, const std::string& where, const std::stri
     if (e.keyframe_states[i].empty()) throw Error(where + "/states/bytes: keyframe " + std::to_string(i) + " is empty");
   }
   if (kind == "expert" && e.task.empty()) throw Error(where + ": an expert episode needs a task");
+  if (e.has_rgb()) {
+    if (e.rgb_height < 1 || e.rgb_width < 1)
+      throw Error(where + "/obs/rgb: image size " + std::to_string(e.rgb_height) + " x " + std::to_string(e.rgb_width) +
+                  " (height x width), expected both >= 1");
+    const uint64_t want = static_cast<uint64_t>(n) * static_cast<uint64_t>(e.rgb_height) *
+                          static_cast<uint64_t>(e.rgb_width) * 3;
+    if (e.rgb.size() != want)
+      throw Error(where + "/obs/rgb: expected " + std::to_string(n) + " x " + std::to_string(e.rgb_height) + " x " +
+                  std::to_string(e.rgb_width) + " x 3 bytes (" + std::to_string(want) + "), got " +
+                  std::to_string(e.rgb.size()));
+  }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -534,6 +559,7 @@ void DatasetWriter::Add(const Episode& e) {
       WriteArray(obs, k.name, c.data(), {n, static_cast<hsize_t>(k.cols)});
     }
     WriteArray(obs, "lights", e.lights.data(), {n, kLightCols});
+    if (e.has_rgb()) WriteImages(obs, "rgb", e.rgb.data(), n, e.rgb_height, e.rgb_width);
     H5::Group next = CreateGroup(g, "next_obs");
     WriteArray(next, "state", e.next_obs_state.data(), {n, kObsCols});
     WriteArray(g, "rewards", e.rewards.data(), {n});
@@ -662,6 +688,27 @@ struct DatasetReader::Impl {
     if (n > 0) d.read(out.data(), MemType(kind));
     if (got_dims) *got_dims = dims;
     return out;
+  }
+
+  // Image sizes must be positive and fit an int.
+  void CheckImageSize(const std::string& path, const std::vector<hsize_t>& dims) const {
+    if (dims[1] < 1 || dims[2] < 1 || dims[1] > 1000000 || dims[2] > 1000000)
+      Bad(path, "image size " + std::to_string(dims[1]) + " x " + std::to_string(dims[2]) + " is not a valid image");
+  }
+
+  // The dims of an obs/rgb dataset (uint8 n x H x W x 3), validated, without reading it.
+  std::vector<hsize_t> ImageDims(const std::string& path, int64_t n) const {
+    Require(path, H5O_TYPE_DATASET);
+    H5::DataSet d = h5.openDataSet(path);
+    const H5::DataSpace sp = d.getSpace();
+    std::vector<hsize_t> dims(sp.getSimpleExtentNdims());
+    if (!dims.empty()) sp.getSimpleExtentDims(dims.data());
+    if (dims.size() != 4 || dims[0] != static_cast<hsize_t>(n) || dims[3] != 3)
+      Bad(path, "expected " + std::to_string(n) + " x any x any x 3, got " + Dims(dims));
+    const H5::DataType t = d.getDataType();
+    if (!Matches(t, Kind::kU8)) Bad(path, std::string("expected uint8, got ") + Describe(t));
+    CheckImageSize(path, dims);
+    return dims;
   }
 
   std::vector<std::string> StringArray(const std::string& path) const {
@@ -868,6 +915,47 @@ Episode DatasetReader::ReadObservations(const std::string& name) const {
   return e;
 }
 
+bool DatasetReader::HasRgb(const std::string& name, int* height, int* width) const {
+  const Impl& m = *impl_;
+  const int64_t n = NumSamples(name);
+  const std::string path = "/data/" + name + "/obs/rgb";
+  try {
+    if (!m.Exists("/data/" + name + "/obs") || !m.Exists(path)) return false;
+    const std::vector<hsize_t> dims = m.ImageDims(path, n);
+    if (height) *height = static_cast<int>(dims[1]);
+    if (width) *width = static_cast<int>(dims[2]);
+  } catch (const H5::Exception& ex) {
+    m.Bad(m.object, "unreadable (" + Detail(ex) + "; truncated or damaged file?)");
+  }
+  return true;
+}
+
+std::vector<uint8_t> DatasetReader::ReadRgb(const std::string& name, int64_t first, int64_t count) const {
+  const Impl& m = *impl_;
+  const int64_t n = NumSamples(name);
+  const std::string path = "/data/" + name + "/obs/rgb";
+  if (!HasRgb(name)) m.Bad(path, "missing");
+  if (first < 0 || count < 0 || first > n || count > n - first)
+    m.Bad(path, "images [" + std::to_string(first) + ", " + std::to_string(first + count) + ") are out of range (" +
+                    std::to_string(n) + " images)");
+  std::vector<uint8_t> out;
+  try {
+    const std::vector<hsize_t> dims = m.ImageDims(path, n);
+    H5::DataSet d = m.h5.openDataSet(path);
+    out.resize(static_cast<size_t>(count) * dims[1] * dims[2] * 3);
+    if (count == 0) return out;
+    H5::DataSpace file_space = d.getSpace();
+    const hsize_t start[4] = {static_cast<hsize_t>(first), 0, 0, 0};
+    const hsize_t size[4] = {static_cast<hsize_t>(count), dims[1], dims[2], 3};
+    file_space.selectHyperslab(H5S_SELECT_SET, size, start);
+    H5::DataSpace mem_space(4, size);
+    d.read(out.data(), H5::PredType::NATIVE_UINT8, mem_space, file_space);
+  } catch (const H5::Exception& ex) {
+    m.Bad(m.object, "unreadable (" + Detail(ex) + "; truncated or damaged file?)");
+  }
+  return out;
+}
+
 Episode DatasetReader::Read(const std::string& name) const {
   const Impl& m = *impl_;
   Episode e;
@@ -894,6 +982,13 @@ Episode DatasetReader::Read(const std::string& name) const {
       }
     }
     e.lights = m.Array<uint8_t>(ep + "/obs/lights", Kind::kU8, {n, kLightCols});
+    if (m.Exists(ep + "/obs/rgb")) {
+      std::vector<hsize_t> rd;
+      e.rgb = m.Array<uint8_t>(ep + "/obs/rgb", Kind::kU8, {n, -1, -1, 3}, &rd);
+      m.CheckImageSize(ep + "/obs/rgb", rd);
+      e.rgb_height = static_cast<int>(rd[1]);
+      e.rgb_width = static_cast<int>(rd[2]);
+    }
     e.next_obs_state = m.Array<double>(ep + "/next_obs/state", Kind::kF64, {n, kObsCols});
     CheckFinite(e.next_obs_state, kObsCols, path_ + ": " + ep + "/next_obs/state", info_.obs_names);
     CheckFinite(e.actions, kActionCols, path_ + ": " + ep + "/actions", info_.action_names);

@@ -18,6 +18,8 @@
 //     obs/door, obs/drawer     N x 1  f64   columns 14, 15
 //     obs/buttons              N x 3  f64   columns 16-18
 //     obs/lights               N x 3  u8    red, green, blue lamp on (1) / off (0) before action t
+//     obs/rgb (optional)       N x H x W x 3 u8  camera image before action t (HWC, row 0 = top),
+//                                           one image per chunk (pg-render, pg-collect --obs rgb)
 //     next_obs/state           N x 19 f64   observation after action t
 //     rewards                  N      f64
 //     dones                    N      u8    1 at the last step
@@ -60,6 +62,12 @@ struct Episode {
   std::vector<std::vector<uint8_t>> keyframe_states;  // K serialized physics::State
   std::string task;  // empty for play/random
   uint64_t seed = 0;
+  // Optional camera images, stored as obs/rgb: N x H x W x 3 bytes, image t shows the scene BEFORE
+  // action t (like obs_state), HWC, row 0 = top. Absent when rgb_height == rgb_width == 0 and rgb
+  // is empty; otherwise both sizes must be >= 1 and rgb must hold N * H * W * 3 bytes.
+  std::vector<uint8_t> rgb;
+  int rgb_height = 0, rgb_width = 0;
+  bool has_rgb() const { return rgb_height > 0 || rgb_width > 0 || !rgb.empty(); }
 };
 
 struct DatasetInfo {
@@ -145,12 +153,21 @@ class DatasetReader {
   int64_t total() const { return total_; }
   bool Has(const std::string& name) const;
 
-  // Throws pg::Error "<file>: /data/<name>: no such episode" if absent.
+  // Throws pg::Error "<file>: /data/<name>: no such episode" if absent. Reads obs/rgb too when
+  // the episode has it.
   Episode Read(const std::string& name) const;
   // num_samples of an episode without reading its data.
   int64_t NumSamples(const std::string& name) const;
   // Only obs/state and next_obs/state (and num_samples), validated: for analyses such as coverage.
+  // Never reads obs/rgb.
   Episode ReadObservations(const std::string& name) const;
+  // Whether the episode has obs/rgb, with its image size, without reading the images. Throws
+  // pg::Error "<file>: /data/<name>/obs/rgb: <what>" if it is not a uint8 N x H x W x 3 array
+  // (N = num_samples, H, W >= 1).
+  bool HasRgb(const std::string& name, int* height = nullptr, int* width = nullptr) const;
+  // Images [first, first + count) of obs/rgb (count * H * W * 3 bytes, HWC): random access for
+  // training without reading a whole episode. Throws pg::Error if absent or out of range.
+  std::vector<uint8_t> ReadRgb(const std::string& name, int64_t first, int64_t count) const;
 
  private:
   struct Impl;
@@ -163,7 +180,8 @@ class DatasetReader {
   int64_t total_ = 0;
 };
 
-// Reads and validates everything (3 hours of play at 30 Hz is ~130 MB in memory).
+// Reads and validates everything (3 hours of play at 30 Hz is ~130 MB in memory; obs/rgb, when
+// present, is read too: 49 KB per step at 128 x 128).
 Dataset ReadDataset(const std::string& path);
 
 // Episode names in natural order ("demo_2" before "demo_10").

@@ -6,6 +6,8 @@ Usage: /usr/bin/python3 scripts/check_dataset_layout.py FILE.h5 [FILE.h5 ...]
 Checks groups, dataset shapes and dtypes, compression (chunked, shuffle, gzip), attributes and
 their Python types (strings must come back as str: variable-length UTF-8), the named observation
 keys against obs/state, 0/1 flags, keyframe steps/offsets/state magic, the masks and the total.
+Optional camera images obs/rgb (pg-render, pg-collect --obs rgb): uint8 N x H x W x 3, one image per
+chunk, in every episode or in none, one size for the whole file.
 Prints every problem as "FILE: OBJECT: what" and exits 1 if there is any (2 on usage errors),
 else prints one summary line and exits 0. Uses Debian's h5py and numpy (python3-h5py).
 """
@@ -27,6 +29,7 @@ class Checker:
     def __init__(self, path):
         self.path = path
         self.problems = []
+        self.rgb_sizes = {}  # episode name: (H, W) of its obs/rgb
 
     def bad(self, obj, what):
         self.problems.append(f"{self.path}: {obj}: {what}")
@@ -79,6 +82,25 @@ class Checker:
             self.bad(full, "non-finite values")
         return a
 
+    def images(self, g, n):
+        """obs/rgb: uint8 n x H x W x 3, chunked one image per chunk, shuffle + gzip (not read whole)."""
+        full = g.name + "/obs/rgb"
+        d = g["obs"]["rgb"]
+        if not isinstance(d, h5py.Dataset):
+            self.bad(full, "expected a dataset")
+            return
+        if d.ndim != 4 or d.shape[0] != n or d.shape[3] != 3 or d.shape[1] < 1 or d.shape[2] < 1:
+            self.bad(full, f"expected {n} x H x W x 3 (H, W >= 1), got {' x '.join(map(str, d.shape))}")
+            return
+        if d.dtype != np.dtype("u1"):
+            self.bad(full, f"expected uint8, got {d.dtype}")
+            return
+        if d.chunks != (1, d.shape[1], d.shape[2], 3) or d.compression != "gzip" or not d.shuffle:
+            self.bad(full, f"expected one image per chunk + shuffle + gzip, got chunks={d.chunks} "
+                           f"compression={d.compression} shuffle={d.shuffle}")
+        d[0]  # the first image decompresses
+        self.rgb_sizes[g.name.rsplit("/", 1)[-1]] = (d.shape[1], d.shape[2])
+
     def json_attr(self, obj, name):
         s = self.attr(obj, name, str, "a str")
         if s is None:
@@ -114,6 +136,8 @@ class Checker:
             lights = self.dataset(g["obs"], "lights", (n, 3), "u1")
             if lights is not None and not np.isin(lights, (0, 1)).all():
                 self.bad(g.name + "/obs/lights", "values other than 0 and 1")
+            if "rgb" in g["obs"]:
+                self.images(g, n)
         if "next_obs" not in g or not isinstance(g["next_obs"], h5py.Group):
             self.bad(g.name + "/next_obs", "missing group")
         else:
@@ -213,8 +237,18 @@ class Checker:
                     if len(set(names)) != len(names):
                         self.bad(m.name, "names an episode twice")
                     splits[split] = len(names)
+            rgb = ""
+            if self.rgb_sizes:
+                missing = [e for e in episodes if e not in self.rgb_sizes]
+                if missing:
+                    self.bad(f"/data/{missing[0]}/obs/rgb", f"missing ({len(missing)} of {len(episodes)} episodes "
+                                                            "have no images, the others have)")
+                sizes = sorted(set(self.rgb_sizes.values()))
+                if len(sizes) > 1:
+                    self.bad("/data", f"obs/rgb images of several sizes: {sizes}")
+                rgb = f", rgb {sizes[0][0]} x {sizes[0][1]}"
             self.summary = (f"{self.path}: OK: {kind} dataset, {len(episodes)} episodes, {samples} samples, "
-                            f"masks {splits}")
+                            f"masks {splits}{rgb}")
 
 
 def main(argv):

@@ -35,3 +35,6 @@ add_subdirectory(learning)
 if(NOT PG_SKIP_RENDER_TESTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt)
   add_subdirectory(render)
 endif()
+
+# Camera images in datasets: obs/rgb, pg-render, pg-collect --obs rgb.
+add_subdirectory(render_data)
