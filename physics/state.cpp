@@ -212,6 +212,11 @@ State Deserialize(const std::vector<uint8_t>& bytes, const scene::Model& model, 
   ReadWalker w{r};
   State::Visit(s, w);
   if (r.pos != bytes.size()) Fail(where, "state has " + std::to_string(bytes.size() - r.pos) + " trailing bytes");
+  CheckShape(s, model, where);
+  return s;
+}
+
+void CheckShape(const State& s, const scene::Model& model, const std::string& where) {
   auto expect = [&](const char* field, size_t got, size_t want) {
     if (got != want) Fail(where, std::string("state field ") + field + " has " + std::to_string(got) + " entries, the model needs " + std::to_string(want));
   };
@@ -222,7 +227,6 @@ State Deserialize(const std::vector<uint8_t>& bytes, const scene::Model& model, 
   expect("button_down", s.button_down.size(), model.buttons.size());
   expect("light_on", s.light_on.size(), model.buttons.size());
   expect("presses", s.presses.size(), model.buttons.size());
-  return s;
 }
 
 bool Equal(const State& a, const State& b) { return Serialize(a) == Serialize(b); }

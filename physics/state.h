@@ -136,6 +136,8 @@ std::vector<uint8_t> Serialize(const State& s);
 // Inverse of Serialize. Throws pg::Error (prefixed with `where`) on a wrong magic, version,
 // truncation, trailing bytes, sizes that do not match `model`, or a non-finite number.
 State Deserialize(const std::vector<uint8_t>& bytes, const scene::Model& model, const std::string& where);
+// Throws pg::Error (prefixed with `where`) unless the per-model arrays have the model's sizes.
+void CheckShape(const State& s, const scene::Model& model, const std::string& where);
 // Bitwise equality of every field.
 bool Equal(const State& a, const State& b);
 // Names of the first differing field ("manifolds[2].points[0].applied_impulse"), or "" if none.

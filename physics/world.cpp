@@ -573,16 +573,7 @@ State World::GetState() const {
 void World::SetState(const State& s) {
   const Model& m = *model_;
   Impl& I = *impl_;
-  auto need = [&](const char* field, size_t got, size_t want) {
-    if (got != want) Fail("SetState", std::string(field) + " has " + std::to_string(got) + " entries, expected " + std::to_string(want));
-  };
-  need("q", s.q.size(), m.num_dofs);
-  need("qd", s.qd.size(), m.num_dofs);
-  need("rigid", s.rigid.size(), m.num_free);
-  need("motor_target", s.motor_target.size(), m.motors.size());
-  need("button_down", s.button_down.size(), m.buttons.size());
-  need("light_on", s.light_on.size(), m.buttons.size());
-  need("presses", s.presses.size(), m.buttons.size());
+  CheckShape(s, m, "SetState");
   btMultiBodyDynamicsWorld& w = *I.world;
 
   // Bodies.
