@@ -44,6 +44,9 @@ class Progress {
   std::mutex mu_;
 };
 
+// A JSON string literal (quotes included) for `s`.
+std::string JsonString(const std::string& s);
+
 // The git commit the binary was built from ("unknown" outside a checkout).
 std::string GitHash();
 

@@ -69,6 +69,15 @@ int CoverageMain(int argc, char** argv) {
   apps::WriteFileAtomic(out + "/coverage.csv", csv);
   const std::vector<uint8_t> png = tasks::PlotCoveragePng(curves);
   apps::WriteFileAtomic(out + "/coverage.png", std::string(png.begin(), png.end()));
+  // The resolved run configuration, next to the results.
+  std::string cfg = "{\"command\": \"pg-coverage\", \"datasets\": [";
+  for (size_t i = 0; i < files.size(); ++i) {
+    cfg += (i ? ", " : "") + apps::JsonString(files[i]);
+  }
+  std::snprintf(buf, sizeof buf, "], \"minutes\": %.17g, \"every_s\": %.17g, \"bins\": 10", minutes, every);
+  cfg += buf;
+  cfg += ", \"git\": " + apps::JsonString(apps::GitHash()) + "}\n";
+  apps::WriteFileAtomic(out + "/config.json", cfg);
 
   // Summary at equal collection time: the shortest dataset's.
   double common = std::numeric_limits<double>::infinity();

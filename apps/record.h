@@ -59,8 +59,6 @@ std::string EnvArgsJson(const scene::Model& model);
 // The dataset attributes for `model`: rates, model hash, names, env_args, the build's git hash.
 learning::DatasetInfo MakeDatasetInfo(const scene::Model& model, const std::string& kind, uint64_t seed,
                                       const std::string& config_json);
-// A JSON string literal (quotes included) for `s`.
-std::string JsonString(const std::string& s);
 
 // Exact re-simulation of a stored episode.
 struct ReplayOptions {
