@@ -237,7 +237,7 @@ int Continuous(const std::string& kind, const Common& c, double minutes, double 
   std::vector<std::vector<learning::Episode>> out(slots);
   std::atomic<int64_t> done{0};
   apps::Progress progress("pg-collect " + kind, total_steps);
-  std::atomic<int64_t> behaviours{0}, lost{0};
+  std::atomic<int64_t> behaviours{0}, retries{0}, lost{0};
   ParallelFor<Worker>(c.threads, slots, [&] { return Worker{std::make_unique<physics::World>(model), nullptr, MakeRenderer(c, model), {}}; },
       [&](Worker& w, int64_t k) {
         const int64_t steps = std::min(slot_steps, total_steps - k * slot_steps);
@@ -269,6 +269,7 @@ int Continuous(const std::string& kind, const Common& c, double minutes, double 
           }
           done += n % 30;
           behaviours += play.behaviours_started();
+          retries += play.retries();
           out[k].push_back(WithImages(w, &rgb, rec.Finish("", "", seed, false)));
         }
       });
@@ -289,7 +290,8 @@ int Continuous(const std::string& kind, const Common& c, double minutes, double 
   std::printf("wrote %s: %lld episodes, %lld samples (%.1f minutes)", c.out.c_str(), static_cast<long long>(n),
               static_cast<long long>(writer.total()), writer.total() / model->control_hz / 60);
   if (kind == "play")
-    std::printf(", %lld behaviours, %lld segments ended by a lost block", static_cast<long long>(behaviours.load()),
+    std::printf(", %lld behaviours (%lld retries), %lld segments ended by a lost block",
+                static_cast<long long>(behaviours.load()), static_cast<long long>(retries.load()),
                 static_cast<long long>(lost.load()));
   std::printf("\n");
   return 0;

@@ -40,7 +40,7 @@ bool Operator::BlockLost(const Snapshot& s) {
   return b.z() < 0.45 || b.x() < -0.55 || b.x() > 0.55 || b.y() < -0.45 || b.y() > 0.30;
 }
 
-prim::Path Operator::Next(const Snapshot& s, Rng& rng, std::string* behaviour) const {
+prim::Path Operator::Next(const Snapshot& s, Rng& rng, std::string* behaviour, const std::string& retry) const {
   using namespace prim;
   const double speed = rng.Uniform(o_.min_speed, o_.max_speed);
   const double door = s.obs[14], drawer = s.obs[15];
@@ -194,6 +194,9 @@ prim::Path Operator::Next(const Snapshot& s, Rng& rng, std::string* behaviour) c
                  return p;
                }});
 
+  // Retrying: a behaviour that just failed to move the block is likely to be tried again.
+  for (auto& ch : c)
+    if (!retry.empty() && retry == ch.name) ch.weight *= o_.retry_boost;
   double total = 0;
   for (const auto& ch : c) total += ch.weight;
   double r = rng.Uniform(0.0, total);

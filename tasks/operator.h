@@ -20,6 +20,7 @@ struct OperatorOptions {
   double fidget_probability = 0.15;   // idle motion between goals
   double noise_m = 0.008;             // waypoint jitter
   double min_speed = 0.6, max_speed = 1.5;
+  double retry_boost = 6.0;           // weight multiplier of a behaviour that just failed
 };
 
 class Operator {
@@ -27,8 +28,10 @@ class Operator {
   Operator(const robot::Controller& c, OperatorOptions o = OperatorOptions()) : c_(c), o_(o) {}
 
   // The next behaviour from the current snapshot: a name (for logs/tests, never stored in the
-  // data) and its waypoints. Always returns at least one waypoint.
-  prim::Path Next(const Snapshot& now, Rng& rng, std::string* behaviour = nullptr) const;
+  // data) and its waypoints. Always returns at least one waypoint. `retry`, if not empty, names
+  // a behaviour that just failed to move the block: it is chosen again more often (retrying).
+  prim::Path Next(const Snapshot& now, Rng& rng, std::string* behaviour = nullptr,
+                  const std::string& retry = "") const;
 
   // The block is somewhere the arm cannot reach (fell to the floor, into the bin, ...).
   static bool BlockLost(const Snapshot& s);

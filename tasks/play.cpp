@@ -5,7 +5,18 @@ namespace pg::tasks {
 robot::Action PlayGenerator::Next(const physics::State& s, Rng& rng) {
   if (queue_.empty()) {
     const Snapshot snap = Snap(c_, s);
-    const prim::Path path = op_.Next(snap, rng, &behaviour_);
+    // A block behaviour that left the block where it was (a missed grasp or push) is a retry
+    // candidate.
+    static const char* kBlockBehaviours[] = {"pick_place_desk", "lift_and_hold", "put_in_shelf", "put_in_drawer",
+                                             "sweep_into_drawer", "push_block", "rotate_block", "knock_over",
+                                             "drop_block", "door_with_block", "pull_from_shelf", "pick_from_drawer",
+                                             "grab_anywhere"};
+    std::string retry;
+    for (const char* b : kBlockBehaviours)
+      if (behaviour_ == b && (BlockPos(snap) - block_at_start_).norm() < 0.01) retry = behaviour_;
+    block_at_start_ = BlockPos(snap);
+    const prim::Path path = op_.Next(snap, rng, &behaviour_, retry);
+    if (!retry.empty() && behaviour_ == retry) ++retries_;
     const auto actions = robot::Interpolate(c_.HoldAction(s), path, c_.model().control_hz);
     queue_.assign(actions.begin(), actions.end());
     ++started_;

@@ -18,13 +18,17 @@ class PlayGenerator {
   // The behaviour being executed (empty before the first call).
   const std::string& behaviour() const { return behaviour_; }
   int64_t behaviours_started() const { return started_; }
+  // Behaviours planned as retries of one that left the block where it was.
+  int64_t retries() const { return retries_; }
 
  private:
   const robot::Controller& c_;
   Operator op_;
   std::deque<robot::Action> queue_;
   std::string behaviour_;
+  Eigen::Vector3d block_at_start_ = Eigen::Vector3d::Zero();
   int64_t started_ = 0;
+  int64_t retries_ = 0;
 };
 
 // Actions drawn uniformly from robot::Bounds(), independently every control step (the paper's
