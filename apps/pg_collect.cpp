@@ -13,6 +13,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "apps/cli.h"
 #include "apps/common.h"
 #include "apps/record.h"
 #include "render/renderer.h"
@@ -342,7 +343,7 @@ int CollectMain(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return apps::ParseExit(app, e, "pg-collect");
   }
   if (*expert) return Expert(c, demos, val, test, only, max_factor);
   if (*play) return Continuous("play", c, minutes, slot_minutes, min_segment);

@@ -10,6 +10,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "apps/cli.h"
 #include "apps/common.h"
 #include "learning/dataset.h"
 #include "scene/error.h"
@@ -46,7 +47,7 @@ int CoverageMain(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return apps::ParseExit(app, e, "pg-coverage");
   }
 
   std::vector<std::unique_ptr<learning::DatasetReader>> readers;

@@ -23,6 +23,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "apps/cli.h"
 #include "apps/common.h"
 #include "apps/record.h"
 #include "learning/dataset.h"
@@ -74,7 +75,7 @@ int RenderMain(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return apps::ParseExit(app, e, "pg-render");
   }
   const std::string out = opt.out.empty() ? opt.in : opt.out;
   const auto t_start = Clock::now();

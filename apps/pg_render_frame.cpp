@@ -11,6 +11,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "apps/cli.h"
 #include "apps/common.h"
 #include "physics/world.h"
 #include "render/renderer.h"
@@ -55,7 +56,7 @@ int RenderFrameMain(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return apps::ParseExit(app, e, "pg-render-frame");
   }
   if (width == 0) width = size;
   if (height == 0) height = size;

@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "apps/cli.h"
 #include "apps/common.h"
 #include "apps/record.h"
 #include "learning/dataset.h"
@@ -164,7 +165,7 @@ int SimMain(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return apps::ParseExit(app, e, "pg-sim");
   }
   if (!opt.replay.empty()) {
     if (opt.check_restore >= 0 || opt.perturb_ee != 0 || opt.seed != 0)

@@ -107,6 +107,10 @@ TEST_CASE("bad action files give one line naming file and line, and exit 2", "[a
   ExpectOneLineError("--actions " + f, {f, "no actions"});
   ExpectOneLineError("--actions " + (dir.path / "missing.csv").string(), {"missing.csv", "cannot open"});
   ExpectOneLineError("--script nosuch", {"unknown script 'nosuch'"});
+  // Bad arguments too: one line, exit 2.
+  ExpectOneLineError("--bogus", {"pg-sim: error:", "--bogus"});
+  ExpectOneLineError("--perturb-ee 5", {"pg-sim: error:", "--perturb-ee"});
+  ExpectOneLineError("--steps many", {"pg-sim: error:", "--steps"});
 }
 
 TEST_CASE("bad assets through pg-sim: one line, exit 2, never a crash", "[apps][pg-sim][bad-input]") {
