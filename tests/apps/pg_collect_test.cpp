@@ -19,12 +19,7 @@ namespace {
 
 std::string Collect(const std::string& args) { return std::string(PG_COLLECT_EXE) + " " + args; }
 
-std::string Bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string Bytes(const fs::path& p) { return test::ReadBytes(p.string()); }
 
 tasks::Snapshot SnapAt(const learning::Episode& e, int64_t t, bool next) {
   tasks::Snapshot s;

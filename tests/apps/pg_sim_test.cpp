@@ -16,12 +16,6 @@ std::string Sim(const std::string& args) { return std::string(PG_SIM_EXE) + " " 
 
 std::string Golden(const std::string& name) { return std::string(PG_GOLDEN_DIR) + "/" + name; }
 
-std::string LastLine(const std::string& s) {
-  std::string t = s;
-  while (!t.empty() && t.back() == '\n') t.pop_back();
-  const size_t nl = t.rfind('\n');
-  return nl == std::string::npos ? t : t.substr(nl + 1);
-}
 
 // A bad run: exit code 2 and exactly one line on stderr containing every needle.
 void ExpectOneLineError(const std::string& args, const std::vector<std::string>& needles) {
@@ -37,7 +31,7 @@ void ExpectOneLineError(const std::string& args, const std::vector<std::string>&
 TEST_CASE("the last line is a 16-digit state hash", "[apps][pg-sim]") {
   const test::ProcessResult r = test::Run(Sim("--script door --steps 30"));
   CHECK(r.exit_code == 0);
-  CHECK(std::regex_match(LastLine(r.out), std::regex("state-hash: [0-9a-f]{16}")));
+  CHECK(std::regex_match(test::LastLine(r.out), std::regex("state-hash: [0-9a-f]{16}")));
 }
 
 TEST_CASE("two pg-sim processes print the same hashes", "[apps][pg-sim][determinism]") {
@@ -68,7 +62,7 @@ TEST_CASE("golden hashes of fixed action files are unchanged", "[apps][pg-sim][g
     INFO("golden run '" << name << "' (" << rest << "), recorded with " << toolchain
                         << "if the toolchain or the physics changed on purpose, run scripts/regen_golden.sh");
     CHECK(r.exit_code == 0);
-    CHECK(LastLine(r.out) == "state-hash: " + hash);
+    CHECK(test::LastLine(r.out) == "state-hash: " + hash);
     ++checked;
   }
   CHECK(checked >= 5);

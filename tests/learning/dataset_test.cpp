@@ -11,6 +11,8 @@
 #include "learning/dataset.h"
 #include "scene/error.h"
 #include "synthetic.h"
+#include "episode_checks.h"
+#include "h5_edit.h"
 #include "test_util.h"
 
 using namespace pg;
@@ -18,15 +20,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string ReadBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
-void WriteBytes(const std::string& path, const std::string& bytes) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << bytes;
-}
+using test::ReadBytes;
+using test::WriteBytes;
 
 std::vector<learning::Episode> ThreeEpisodes() {
   // Written out of natural order on purpose; 5000 samples span several chunks.
@@ -36,26 +31,7 @@ std::vector<learning::Episode> ThreeEpisodes() {
 
 const learning::Masks kMasks = {{"train", {"demo_0", "demo_10"}}, {"val", {"demo_2"}}};
 
-template <class T>
-bool BitEqual(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
-}
-
-void CheckSame(const learning::Episode& a, const learning::Episode& b) {
-  INFO("episode " << a.name);
-  CHECK(a.name == b.name);
-  CHECK(a.num_samples == b.num_samples);
-  CHECK(BitEqual(a.actions, b.actions));
-  CHECK(BitEqual(a.obs_state, b.obs_state));
-  CHECK(BitEqual(a.next_obs_state, b.next_obs_state));
-  CHECK(BitEqual(a.lights, b.lights));
-  CHECK(BitEqual(a.rewards, b.rewards));
-  CHECK(BitEqual(a.dones, b.dones));
-  CHECK(a.keyframe_steps == b.keyframe_steps);
-  CHECK(a.keyframe_states == b.keyframe_states);
-  CHECK(a.task == b.task);
-  CHECK(a.seed == b.seed);
-}
+void CheckSame(const learning::Episode& a, const learning::Episode& b) { test::CheckSameEpisode(a, b); }
 
 // Expects ReadDataset to throw a one-line pg::Error containing every needle.
 void ExpectReadError(const std::string& path, const std::vector<std::string>& needles) {
@@ -71,16 +47,7 @@ void ExpectReadError(const std::string& path, const std::vector<std::string>& ne
   }
 }
 
-// Edits of a valid file with the HDF5 C API, to make it invalid in one precise way; then re-sealed
-// (as an edit on purpose would be) so that the reader's structural checks are what catches it.
-void Edit(const std::string& path, const std::function<void(hid_t)>& f) {
-  H5::Exception::dontPrint();
-  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-  REQUIRE(file >= 0);
-  f(file);
-  REQUIRE(H5Fclose(file) >= 0);
-  learning::Seal(path, path);
-}
+void Edit(const std::string& path, const std::function<void(hid_t)>& f) { test::EditH5(path, f); }
 
 void Delete(hid_t file, const std::string& obj) { REQUIRE(H5Ldelete(file, obj.c_str(), H5P_DEFAULT) >= 0); }
 
@@ -148,8 +115,8 @@ TEST_CASE("dataset write -> read round trip is bit-exact", "[learning][dataset]"
   CHECK(reader.NumSamples("demo_10") == 5000);
   CheckSame(eps[2], reader.Read("demo_2"));
   const learning::Episode o = reader.ReadObservations("demo_10");
-  CHECK(BitEqual(o.obs_state, eps[0].obs_state));
-  CHECK(BitEqual(o.next_obs_state, eps[0].next_obs_state));
+  CHECK(test::BitEqual(o.obs_state, eps[0].obs_state));
+  CHECK(test::BitEqual(o.next_obs_state, eps[0].next_obs_state));
   CHECK_THROWS_AS(reader.Read("demo_3"), Error);
 }
 

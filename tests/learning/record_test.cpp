@@ -44,12 +44,6 @@ Recorded RecordTour(const robot::Controller& c, int64_t steps, double perturb, u
 
 std::string Sim(const std::string& args) { return std::string(PG_SIM_EXE) + " " + args; }
 
-std::string LastLine(const std::string& s) {
-  std::string t = s;
-  while (!t.empty() && t.back() == '\n') t.pop_back();
-  const size_t nl = t.rfind('\n');
-  return nl == std::string::npos ? t : t.substr(nl + 1);
-}
 
 }  // namespace
 
@@ -140,16 +134,16 @@ TEST_CASE("pg-sim --replay --verify passes on a recorded dataset and fails on an
     INFO(p.out << p.err);
     CHECK(p.exit_code == 0);
     CHECK(p.out.find("verify: bit-identical (200 steps") != std::string::npos);
-    CHECK(LastLine(p.out) == "state-hash: " + HexDigest(r.final_hash));
+    CHECK(test::LastLine(p.out) == "state-hash: " + HexDigest(r.final_hash));
   }
   {  // Without --verify: the same hash; --steps shortens the replay.
     const test::ProcessResult p = test::Run(Sim("--replay " + path + " --episode demo_0"));
     CHECK(p.exit_code == 0);
-    CHECK(LastLine(p.out) == "state-hash: " + HexDigest(r.final_hash));
+    CHECK(test::LastLine(p.out) == "state-hash: " + HexDigest(r.final_hash));
     const test::ProcessResult q = test::Run(Sim("--replay " + path + " --episode demo_0 --steps 150 --verify"));
     CHECK(q.exit_code == 0);
     const physics::State at150 = physics::Deserialize(r.episode.keyframe_states[1], c.model(), "k1");
-    CHECK(LastLine(q.out) == "state-hash: " + HexDigest(physics::Hash(at150)));
+    CHECK(test::LastLine(q.out) == "state-hash: " + HexDigest(physics::Hash(at150)));
   }
 
   auto altered = [&](const std::string& name, const std::function<void(learning::Episode*)>& change) {
@@ -165,7 +159,7 @@ TEST_CASE("pg-sim --replay --verify passes on a recorded dataset and fails on an
     CHECK(p.exit_code == 1);
     CHECK(p.out.find("verify: MISMATCH at ") != std::string::npos);
     CHECK(p.out.find("/data/demo_0/obs/state: step 17 column 9 (block_y)") != std::string::npos);
-    CHECK(std::regex_match(LastLine(p.out), std::regex("state-hash: [0-9a-f]{16}")));
+    CHECK(std::regex_match(test::LastLine(p.out), std::regex("state-hash: [0-9a-f]{16}")));
   }
   {
     const test::ProcessResult p = altered("lights.h5", [](learning::Episode* e) { e->lights[199 * 3 + 1] ^= 1; });

@@ -18,6 +18,8 @@
 #include "scene/error.h"
 #include "scene/hash.h"
 #include "synthetic.h"
+#include "episode_checks.h"
+#include "h5_edit.h"
 #include "test_util.h"
 
 using namespace pg;
@@ -28,15 +30,8 @@ namespace {
 std::string Collect(const std::string& args) { return std::string(PG_COLLECT_EXE) + " " + args; }
 std::string RenderCmd(const std::string& args) { return std::string(PG_RENDER_EXE) + " " + args; }
 
-std::string Bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
-void WriteBytes(const std::string& path, const std::string& bytes) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << bytes;
-}
+std::string Bytes(const std::string& path) { return test::ReadBytes(path); }
+using test::WriteBytes;
 
 // A small play dataset (2 episodes x 180 steps), collected once per test process.
 const std::string& BasePlay() {
@@ -55,27 +50,8 @@ std::string CopyOf(const std::string& from, const fs::path& to) {
   return to.string();
 }
 
-template <class T>
-bool BitEqual(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
-}
-
 // Everything but the images.
-void CheckSameButImages(const learning::Episode& a, const learning::Episode& b) {
-  INFO("episode " << a.name);
-  CHECK(a.name == b.name);
-  CHECK(a.num_samples == b.num_samples);
-  CHECK(BitEqual(a.actions, b.actions));
-  CHECK(BitEqual(a.obs_state, b.obs_state));
-  CHECK(BitEqual(a.next_obs_state, b.next_obs_state));
-  CHECK(BitEqual(a.lights, b.lights));
-  CHECK(BitEqual(a.rewards, b.rewards));
-  CHECK(BitEqual(a.dones, b.dones));
-  CHECK(a.keyframe_steps == b.keyframe_steps);
-  CHECK(a.keyframe_states == b.keyframe_states);
-  CHECK(a.task == b.task);
-  CHECK(a.seed == b.seed);
-}
+void CheckSameButImages(const learning::Episode& a, const learning::Episode& b) { test::CheckSameEpisode(a, b); }
 
 // One line on stderr, naming every needle.
 void CheckOneLineError(const test::ProcessResult& r, int code, const std::vector<std::string>& needles) {
@@ -93,16 +69,7 @@ int Leftovers(const fs::path& dir) {
   return n;
 }
 
-// Edits a valid file with the HDF5 C API, then re-seals it (an edit on purpose), so that the
-// reader's structural checks are what catches the change.
-void Edit(const std::string& path, const std::function<void(hid_t)>& f) {
-  H5::Exception::dontPrint();
-  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-  REQUIRE(file >= 0);
-  f(file);
-  REQUIRE(H5Fclose(file) >= 0);
-  learning::Seal(path, path);
-}
+void Edit(const std::string& path, const std::function<void(hid_t)>& f) { test::EditH5(path, f); }
 
 void Replace(hid_t file, const std::string& obj, std::vector<hsize_t> dims, hid_t type) {
   if (H5Lexists(file, obj.c_str(), H5P_DEFAULT) > 0) REQUIRE(H5Ldelete(file, obj.c_str(), H5P_DEFAULT) >= 0);
