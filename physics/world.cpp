@@ -289,6 +289,7 @@ World::World(std::shared_ptr<const Model> model) : model_(std::move(model)), imp
   w.setGravity(btVector3(m.gravity.x(), m.gravity.y(), m.gravity.z()));
   w.getDispatchInfo().m_deterministicOverlappingPairs = true;
   w.getSolverInfo().m_numIterations = m.solver_iterations;
+  w.getSolverInfo().m_leastSquaresResidualThreshold = m.solver_residual;
   w.getSolverInfo().m_solverMode &= ~SOLVER_RANDMIZE_ORDER;
 
   I.body_rigid.assign(m.bodies.size(), nullptr);

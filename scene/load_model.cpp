@@ -370,6 +370,9 @@ std::shared_ptr<const Model> LoadModel(const std::string& scene_path) {
       const double it = r.Number("solver_iterations");
       if (it < 1 || it > 1000 || it != std::floor(it)) r.Error("solver_iterations must be an integer in [1, 1000]");
       m.solver_iterations = static_cast<int>(it);
+    } else if (key == "solver_residual") {
+      m.solver_residual = r.Number("solver_residual");
+      if (m.solver_residual < 0) r.Error("solver_residual must be >= 0");
     } else if (key == "body") {
       Body b;
       b.name = r.Word("body name");

@@ -145,6 +145,9 @@ struct Model {
   int substeps = 8;  // physics steps per control step
   Eigen::Vector3d gravity{0, 0, -9.81};
   int solver_iterations = 30;
+  // The solver stops early once an iteration changes the impulses by less than this (sum of
+  // squares, (N s)^2); 0 = always run solver_iterations.
+  double solver_residual = 0;
 
   std::vector<Body> bodies;  // in creation order
   std::vector<Motor> motors;
