@@ -53,16 +53,7 @@ void Delete(hid_t file, const std::string& obj) { REQUIRE(H5Ldelete(file, obj.c_
 
 // Replaces `obj` with a dataset of the given dims and type, filled from `data` (or zeros).
 void Replace(hid_t file, const std::string& obj, std::vector<hsize_t> dims, hid_t type, const void* data = nullptr) {
-  if (H5Lexists(file, obj.c_str(), H5P_DEFAULT) > 0) Delete(file, obj);
-  const hid_t space = H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr);
-  const hid_t d = H5Dcreate2(file, obj.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  REQUIRE(d >= 0);
-  hsize_t n = 1;
-  for (auto x : dims) n *= x;
-  std::vector<char> zeros(n * H5Tget_size(type), 0);
-  REQUIRE(H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data ? data : zeros.data()) >= 0);
-  H5Dclose(d);
-  H5Sclose(space);
+  test::ReplaceH5(file, obj, std::move(dims), type, data);
 }
 
 void SetIntAttr(hid_t file, const std::string& obj, const std::string& name, int64_t v) {

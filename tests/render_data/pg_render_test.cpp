@@ -72,16 +72,7 @@ int Leftovers(const fs::path& dir) {
 void Edit(const std::string& path, const std::function<void(hid_t)>& f) { test::EditH5(path, f); }
 
 void Replace(hid_t file, const std::string& obj, std::vector<hsize_t> dims, hid_t type) {
-  if (H5Lexists(file, obj.c_str(), H5P_DEFAULT) > 0) REQUIRE(H5Ldelete(file, obj.c_str(), H5P_DEFAULT) >= 0);
-  const hid_t space = H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr);
-  const hid_t d = H5Dcreate2(file, obj.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  REQUIRE(d >= 0);
-  hsize_t n = 1;
-  for (auto x : dims) n *= x;
-  std::vector<char> zeros(n * H5Tget_size(type), 0);
-  REQUIRE(H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, zeros.data()) >= 0);
-  H5Dclose(d);
-  H5Sclose(space);
+  test::ReplaceH5(file, obj, std::move(dims), type);
 }
 
 // Alive and not a zombie (a killed background process may wait for a reaper that never comes).
