@@ -17,6 +17,7 @@ foreach(flag -ffast-math -march=native -mfma)
   endif()
 endforeach()
 
+# Every shared dependency is found once here; each folder's CMakeLists builds its own targets.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 find_package(Eigen3 REQUIRED NO_MODULE)
@@ -25,75 +26,24 @@ pkg_check_modules(CONSOLE_BRIDGE REQUIRED IMPORTED_TARGET console_bridge)
 find_package(assimp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C CXX)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 
 option(PG_BUILD_TESTS "Build the tests" ON)
 option(PG_BUILD_BENCHMARKS "Build the benchmarks" ON)
 
 set(PG_MODELS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/models")
 
-# --- scene: Model loading (URDF, meshes, scene file) and Bullet-free kinematics -------------
-add_library(pg_scene
-  scene/load_model.cpp
-  scene/kinematics.cpp)
-target_include_directories(pg_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(pg_scene PRIVATE PG_MODELS_DIR="${PG_MODELS_DIR}")
-target_link_libraries(pg_scene PUBLIC Eigen3::Eigen PRIVATE ${urdfdom_LIBRARIES} PkgConfig::CONSOLE_BRIDGE assimp::assimp)
-target_include_directories(pg_scene PRIVATE ${urdfdom_INCLUDE_DIRS})
-
-# --- physics: Bullet world, State, snapshot/restore ------------------------------------------
-add_library(pg_physics
-  physics/state.cpp
-  physics/world.cpp)
-target_link_libraries(pg_physics PUBLIC pg_scene PRIVATE PkgConfig::BULLET)
-
-# --- robot: kinematics, IK, action and observation spaces -------------------------------------
-add_library(pg_robot
-  robot/arm.cpp
-  robot/control.cpp
-  robot/script.cpp)
-target_link_libraries(pg_robot PUBLIC pg_physics)
-
-# --- tasks: the 18 tasks (checkers, samplers, experts) and the scripted play operator --------
-add_library(pg_tasks
-  tasks/tasks.cpp
-  tasks/experts.cpp
-  tasks/operator.cpp
-  tasks/play.cpp)
-target_link_libraries(pg_tasks PUBLIC pg_robot)
-
-# The commit the binaries are built from, recorded in every dataset and run directory.
-execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
-                OUTPUT_VARIABLE PG_GIT_HASH OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-execute_process(COMMAND git status --porcelain --untracked-files=no WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
-                OUTPUT_VARIABLE PG_GIT_DIRTY OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT PG_GIT_HASH)
-  set(PG_GIT_HASH "unknown")
-elseif(PG_GIT_DIRTY)
-  set(PG_GIT_HASH "${PG_GIT_HASH}-dirty")
-endif()
-
-# --- apps --------------------------------------------------------------------------------------
-add_library(pg_apps_common apps/common.cpp)
-set_source_files_properties(apps/common.cpp PROPERTIES COMPILE_DEFINITIONS PG_GIT_HASH="${PG_GIT_HASH}")
-target_link_libraries(pg_apps_common PUBLIC pg_robot)
-
-add_executable(pg-sim apps/pg_sim.cpp)
-target_link_libraries(pg-sim PRIVATE pg_apps_common pg_render CLI11::CLI11)
-
-# --- render: offscreen OSMesa renderer, PNG/MP4 output (render/CMakeLists.txt) ---------------
-add_subdirectory(render)
-
-# --- learning: HDF5 datasets, episode recording/replay, coverage (learning/CMakeLists.txt) ----
-add_subdirectory(learning)
-target_link_libraries(pg-sim PRIVATE pg_record)
-
-add_executable(pg-collect apps/pg_collect.cpp)
-target_link_libraries(pg-collect PRIVATE pg_tasks pg_record CLI11::CLI11 Threads::Threads)
-
-# pg-render: adds obs/rgb images to a dataset by exact re-simulation; pg-collect --obs rgb renders too.
-add_executable(pg-render apps/pg_render.cpp)
-target_link_libraries(pg-render PRIVATE pg_render pg_record CLI11::CLI11 Threads::Threads)
-target_link_libraries(pg-collect PRIVATE pg_render)
+# Layers, in dependency order (each only uses the ones above it):
+add_subdirectory(core)      # errors, hashing, Rng, atomic files, build info
+add_subdirectory(scene)     # Model: scene file, URDF, meshes, Bullet-free kinematics
+add_subdirectory(physics)   # State, Bullet World, exact restore
+add_subdirectory(robot)     # arm IK, action and observation spaces, scripted motions
+add_subdirectory(tasks)     # the 18 tasks, samplers, experts, play operator
+add_subdirectory(dataset)   # HDF5 episode datasets and coverage (no Bullet)
+add_subdirectory(rollout)   # Env, Policy, episodes in parallel, recording and replay
+add_subdirectory(render)    # OSMesa renderer, camera, PNG / MP4
+add_subdirectory(apps)      # the command-line programs
 
 if(PG_BUILD_TESTS)
   enable_testing()

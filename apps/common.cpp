@@ -7,11 +7,7 @@
 #include <iostream>
 #include <unistd.h>
 
-#include "scene/error.h"
-
-#ifndef PG_GIT_HASH
-#define PG_GIT_HASH "unknown"
-#endif
+#include "core/error.h"
 
 namespace pg::apps {
 
@@ -53,24 +49,6 @@ std::vector<robot::Action> ReadActionCsv(const std::string& path) {
   }
   if (in.bad()) Fail(path, "read error");
   return out;
-}
-
-void WriteFileAtomic(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) Fail(path, "cannot write");
-    out << text;
-    out.flush();
-    if (!out) {
-      std::remove(tmp.c_str());
-      Fail(path, "write failed");
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    Fail(path, "cannot rename the temporary file into place");
-  }
 }
 
 void WriteActionCsv(const std::string& path, const std::vector<robot::Action>& actions) {
@@ -137,29 +115,5 @@ void Progress::Finish() {
     Update(total_, true);
   }
 }
-
-std::string JsonString(const std::string& s) {
-  std::string o = "\"";
-  for (unsigned char c : s) {
-    switch (c) {
-      case '"': o += "\\\""; break;
-      case '\\': o += "\\\\"; break;
-      case '\n': o += "\\n"; break;
-      case '\t': o += "\\t"; break;
-      case '\r': o += "\\r"; break;
-      default:
-        if (c < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", c);
-          o += buf;
-        } else {
-          o += static_cast<char>(c);
-        }
-    }
-  }
-  return o + "\"";
-}
-
-std::string GitHash() { return PG_GIT_HASH; }
 
 }  // namespace pg::apps

@@ -7,6 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "core/build_info.h"
+#include "core/files.h"
+#include "core/json.h"
 #include "robot/control.h"
 
 namespace pg::apps {
@@ -19,8 +22,9 @@ std::vector<robot::Action> ReadActionCsv(const std::string& path);
 // atomically (temporary file, then rename).
 void WriteActionCsv(const std::string& path, const std::vector<robot::Action>& actions);
 
-// Writes `text` to `path` atomically: a temporary file in the same directory, then rename.
-void WriteFileAtomic(const std::string& path, const std::string& text);
+using pg::WriteFileAtomic;  // core/files.h
+using pg::JsonString;       // core/json.h
+using pg::GitHash;          // core/build_info.h
 
 // Runs `body` and turns pg::Error (and other exceptions) into one line on stderr + exit code 2.
 int Main(const char* app, int (*body)(int, char**), int argc, char** argv);
@@ -43,11 +47,5 @@ class Progress {
   bool printed_ = false;
   std::mutex mu_;
 };
-
-// A JSON string literal (quotes included) for `s`.
-std::string JsonString(const std::string& s);
-
-// The git commit the binary was built from ("unknown" outside a checkout).
-std::string GitHash();
 
 }  // namespace pg::apps

@@ -15,10 +15,10 @@
 
 #include "apps/cli.h"
 #include "apps/common.h"
-#include "apps/record.h"
+#include "rollout/record.h"
 #include "render/renderer.h"
-#include "scene/error.h"
-#include "scene/hash.h"
+#include "core/error.h"
+#include "core/hash.h"
 #include "tasks/experts.h"
 #include "tasks/play.h"
 
@@ -86,7 +86,7 @@ void Capture(Worker& w, std::vector<uint8_t>* rgb) {
 }
 
 // Moves the captured images into the finished episode.
-learning::Episode WithImages(const Worker& w, std::vector<uint8_t>* rgb, learning::Episode e) {
+dataset::Episode WithImages(const Worker& w, std::vector<uint8_t>* rgb, dataset::Episode e) {
   if (w.renderer) {
     e.rgb = std::move(*rgb);
     e.rgb_height = w.renderer->height();
@@ -123,7 +123,7 @@ int Expert(const Common& c, int demos, int val, int test, const std::string& onl
   if (need <= 0) Fail("--demos/--val/--test", "nothing to collect");
   struct Attempt {
     bool done = false, success = false;
-    learning::Episode episode;
+    dataset::Episode episode;
   };
   // attempts[task][i]
   std::vector<std::vector<Attempt>> attempts(task_list.size());
@@ -162,7 +162,7 @@ int Expert(const Common& c, int demos, int val, int test, const std::string& onl
           auto actions = robot::Interpolate(ctrl.HoldAction(start), path, model->control_hz);
           for (int h = 0; h < 10; ++h) actions.push_back(actions.back());  // let things come to rest
           w.world->SetState(start);
-          apps::EpisodeRecorder rec(ctrl, c.keyframe_every);
+          rollout::EpisodeRecorder rec(ctrl, c.keyframe_every);
           rec.Begin(*w.world);
           std::vector<uint8_t> rgb;
           for (const auto& a : actions) {
@@ -190,10 +190,10 @@ int Expert(const Common& c, int demos, int val, int test, const std::string& onl
   // Write round-robin over the tasks (demo_0 is the first demo of the first task, demo_1 the
   // first of the second, ...), so that any prefix of the file — e.g. the first 90 minutes for a
   // coverage comparison — holds every task in proportion. Masks: train/val/test, task_<name>.
-  learning::DatasetWriter writer(c.out, apps::MakeDatasetInfo(*model, "expert", c.seed,
+  dataset::DatasetWriter writer(c.out, rollout::MakeDatasetInfo(*model, "expert", c.seed,
       ConfigJson("expert", c, {{"demos", std::to_string(demos)}, {"val", std::to_string(val)},
                                {"test", std::to_string(test)}, {"tasks", apps::JsonString(only.empty() ? "all" : only)}})));
-  learning::Masks masks;
+  dataset::Masks masks;
   std::vector<std::vector<int64_t>> kept(task_list.size());
   for (size_t k = 0; k < task_list.size(); ++k)
     for (int64_t i = 0; i < used[k]; ++i)
@@ -207,7 +207,7 @@ int Expert(const Common& c, int demos, int val, int test, const std::string& onl
       masks[split].push_back(at.episode.name);
       masks[std::string("task_") + tasks::Name(task_list[k])].push_back(at.episode.name);
       writer.Add(at.episode);
-      at.episode = learning::Episode();
+      at.episode = dataset::Episode();
     }
   std::printf("%-18s %8s %8s %8s\n", "task", "attempts", "failed", "success");
   int64_t all_att = 0, all_fail = 0;
@@ -235,7 +235,7 @@ int Continuous(const std::string& kind, const Common& c, double minutes, double 
   const int64_t slot_steps = std::max<int64_t>(1, static_cast<int64_t>(std::llround(slot_minutes * 60 * model->control_hz)));
   const int64_t min_steps = static_cast<int64_t>(std::llround(min_segment_minutes * 60 * model->control_hz));
   const int64_t slots = (total_steps + slot_steps - 1) / slot_steps;
-  std::vector<std::vector<learning::Episode>> out(slots);
+  std::vector<std::vector<dataset::Episode>> out(slots);
   std::atomic<int64_t> done{0};
   apps::Progress progress("pg-collect " + kind, total_steps);
   std::atomic<int64_t> behaviours{0}, retries{0}, lost{0};
@@ -249,7 +249,7 @@ int Continuous(const std::string& kind, const Common& c, double minutes, double 
           // Each segment starts from the scene's initial state with the gripper a little off home.
           w.world->SetState(ctrl.InitialState(rng.Uniform(0.0, 0.03), rng));
           tasks::PlayGenerator play(ctrl);
-          apps::EpisodeRecorder rec(ctrl, c.keyframe_every);
+          rollout::EpisodeRecorder rec(ctrl, c.keyframe_every);
           rec.Begin(*w.world);
           std::vector<uint8_t> rgb;
           int64_t n = 0;
@@ -275,17 +275,17 @@ int Continuous(const std::string& kind, const Common& c, double minutes, double 
         }
       });
   progress.Finish();
-  learning::DatasetWriter writer(c.out, apps::MakeDatasetInfo(*model, kind, c.seed,
+  dataset::DatasetWriter writer(c.out, rollout::MakeDatasetInfo(*model, kind, c.seed,
       ConfigJson(kind, c, {{"minutes", std::to_string(minutes)}, {"slot_minutes", std::to_string(slot_minutes)},
                            {"min_segment_minutes", std::to_string(min_segment_minutes)}})));
   int64_t n = 0;
-  learning::Masks masks;
+  dataset::Masks masks;
   for (auto& slot : out)
     for (auto& e : slot) {
       e.name = "demo_" + std::to_string(n++);
       masks["train"].push_back(e.name);
       writer.Add(e);
-      e = learning::Episode();
+      e = dataset::Episode();
     }
   writer.Finish(masks);
   std::printf("wrote %s: %lld episodes, %lld samples (%.1f minutes)", c.out.c_str(), static_cast<long long>(n),

@@ -1,5 +1,5 @@
 // pg-coverage: interaction-space coverage of datasets against collection time (the paper's
-// appendix "Coverage Analysis of Interaction Space"; quantization in tasks/coverage.h).
+// appendix "Coverage Analysis of Interaction Space"; quantization in dataset/coverage.h).
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -12,9 +12,9 @@
 
 #include "apps/cli.h"
 #include "apps/common.h"
-#include "learning/dataset.h"
-#include "scene/error.h"
-#include "tasks/coverage.h"
+#include "dataset/dataset.h"
+#include "core/error.h"
+#include "dataset/coverage.h"
 
 namespace pg {
 namespace {
@@ -50,11 +50,11 @@ int CoverageMain(int argc, char** argv) {
     return apps::ParseExit(app, e, "pg-coverage");
   }
 
-  std::vector<std::unique_ptr<learning::DatasetReader>> readers;
-  std::vector<tasks::CoverageCurve> curves;
+  std::vector<std::unique_ptr<dataset::DatasetReader>> readers;
+  std::vector<dataset::CoverageCurve> curves;
   for (const std::string& f : files) {
-    readers.push_back(std::make_unique<learning::DatasetReader>(f));
-    curves.push_back(tasks::ComputeCoverage(*readers.back(), every, minutes > 0 ? minutes : std::numeric_limits<double>::infinity()));
+    readers.push_back(std::make_unique<dataset::DatasetReader>(f));
+    curves.push_back(dataset::ComputeCoverage(*readers.back(), every, minutes > 0 ? minutes : std::numeric_limits<double>::infinity()));
   }
 
   std::error_code ec;
@@ -68,7 +68,7 @@ int CoverageMain(int argc, char** argv) {
       csv += CsvField(c.path) + "," + c.kind + buf;
     }
   apps::WriteFileAtomic(out + "/coverage.csv", csv);
-  const std::vector<uint8_t> png = tasks::PlotCoveragePng(curves);
+  const std::vector<uint8_t> png = dataset::PlotCoveragePng(curves);
   apps::WriteFileAtomic(out + "/coverage.png", std::string(png.begin(), png.end()));
   // The resolved run configuration, next to the results.
   std::string cfg = "{\"command\": \"pg-coverage\", \"datasets\": [";
@@ -93,7 +93,7 @@ int CoverageMain(int argc, char** argv) {
     const auto& c = curves[i];
     bool exact = false;
     for (const auto& p : c.points) exact = exact || std::fabs(p.minutes - common) < 1e-9;
-    at_common.push_back(exact ? tasks::CellsAt(c, common) : tasks::ComputeCoverage(*readers[i], every, common).cells);
+    at_common.push_back(exact ? dataset::CellsAt(c, common) : dataset::ComputeCoverage(*readers[i], every, common).cells);
   }
   const int64_t ref = at_common[0];
   std::printf("%-*s  %-6s  %8s  %9s  %8s  %9s  %8s\n", static_cast<int>(width), "dataset", "kind", "minutes", "samples",

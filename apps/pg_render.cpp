@@ -1,7 +1,7 @@
 // pg-render: adds camera images (obs/rgb) to a recorded dataset.
 //
 // For every episode it restores the stored keyframe 0, re-simulates the stored actions with
-// apps::ReplayEpisode (verify on: every stored observation, lamp state and keyframe must come out
+// rollout::ReplayEpisode (verify on: every stored observation, lamp state and keyframe must come out
 // bit for bit, else one line naming file, episode and step, exit 1), renders the state before
 // every action from the model's camera and writes the dataset again, unchanged but for obs/rgb in
 // every episode. Each worker thread has its own World and Renderer; episodes are written in input
@@ -25,14 +25,14 @@
 
 #include "apps/cli.h"
 #include "apps/common.h"
-#include "apps/record.h"
-#include "learning/dataset.h"
+#include "rollout/record.h"
+#include "dataset/dataset.h"
 #include "physics/state.h"
 #include "physics/world.h"
 #include "render/renderer.h"
 #include "robot/control.h"
-#include "scene/error.h"
-#include "scene/hash.h"
+#include "core/error.h"
+#include "core/hash.h"
 
 namespace pg {
 namespace {
@@ -51,7 +51,7 @@ struct Slot {
   bool ready = false;
   int code = 0;        // 0 ok, 1 re-simulation mismatch, 2 bad input / other error
   std::string error;   // one line
-  learning::Episode episode;
+  dataset::Episode episode;
   double sim_s = 0, render_s = 0, read_s = 0;
 };
 
@@ -81,9 +81,9 @@ int RenderMain(int argc, char** argv) {
   const auto t_start = Clock::now();
 
   // Everything that can be checked before any work: the file, the model, existing images.
-  const learning::DatasetReader reader(opt.in);
+  const dataset::DatasetReader reader(opt.in);
   auto model = scene::LoadModel(opt.scene);
-  const learning::DatasetInfo& info = reader.info();
+  const dataset::DatasetInfo& info = reader.info();
   if (info.control_hz != model->control_hz || info.physics_hz != model->physics_hz)
     Fail(opt.in, "/data: recorded at " + std::to_string(info.control_hz) + " Hz control, " +
                      std::to_string(info.physics_hz) + " Hz physics; the scene " + opt.scene + " runs at " +
@@ -151,7 +151,7 @@ int RenderMain(int argc, char** argv) {
           std::lock_guard<std::mutex> lock(h5_mu);
           s.episode = reader.Read(names[i]);
         }
-        learning::Episode& e = s.episode;
+        dataset::Episode& e = s.episode;
         const auto t1 = Clock::now();
         s.read_s = Seconds(t0, t1);
         const int64_t steps = e.num_samples;
@@ -166,7 +166,7 @@ int RenderMain(int argc, char** argv) {
         };
         // Image 0: the stored initial state, as ReplayEpisode restores it.
         draw(physics::Deserialize(e.keyframe_states.at(0), *model, where + "/states/bytes[keyframe 0]"), 0);
-        apps::ReplayOptions ro;
+        rollout::ReplayOptions ro;
         ro.verify = true;
         int64_t reported = 0;
         ro.on_step = [&](int64_t t, const physics::World& w) {
@@ -177,7 +177,7 @@ int RenderMain(int argc, char** argv) {
             reported = t + 1;
           }
         };
-        const apps::ReplayResult r = apps::ReplayEpisode(ctrl, world.get(), e, where, ro);
+        const rollout::ReplayResult r = rollout::ReplayEpisode(ctrl, world.get(), e, where, ro);
         s.render_s = render_s;
         s.sim_s = Seconds(t1, Clock::now()) - render_s;
         if (r.mismatches > 0) {
@@ -195,7 +195,7 @@ int RenderMain(int argc, char** argv) {
         s.code = 2;
         s.error = where + ": unexpected error";
       }
-      if (s.code != 0) s.episode = learning::Episode();
+      if (s.code != 0) s.episode = dataset::Episode();
       std::lock_guard<std::mutex> lock(mu);
       // Episodes before i are all claimed and will finish; later ones are not needed.
       if (s.code != 0) stop = true;
@@ -205,7 +205,7 @@ int RenderMain(int argc, char** argv) {
     }
   };
 
-  learning::DatasetWriter writer(out, info);  // a temporary next to `out`, renamed by Finish()
+  dataset::DatasetWriter writer(out, info);  // a temporary next to `out`, renamed by Finish()
   std::vector<std::thread> pool;
   for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
   auto join = [&](bool abandon) {

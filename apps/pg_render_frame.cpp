@@ -17,8 +17,8 @@
 #include "render/renderer.h"
 #include "render/video.h"
 #include "robot/script.h"
-#include "scene/error.h"
-#include "scene/hash.h"
+#include "core/error.h"
+#include "core/hash.h"
 
 namespace pg {
 namespace {

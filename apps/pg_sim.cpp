@@ -7,13 +7,13 @@
 
 #include "apps/cli.h"
 #include "apps/common.h"
-#include "apps/record.h"
-#include "learning/dataset.h"
+#include "rollout/record.h"
+#include "dataset/dataset.h"
 #include "physics/world.h"
 #include "render/video.h"
 #include "robot/script.h"
-#include "scene/error.h"
-#include "scene/hash.h"
+#include "core/error.h"
+#include "core/hash.h"
 
 namespace pg {
 namespace {
@@ -65,16 +65,16 @@ uint64_t Run(const robot::Controller& c, physics::World* world, const std::vecto
 // World, re-simulate its stored actions; with --verify exit 1 unless every stored observation,
 // lamp state and keyframe state is bit-identical to the re-simulation.
 int Replay(const Options& opt) {
-  const learning::DatasetReader reader(opt.replay);
+  const dataset::DatasetReader reader(opt.replay);
   const std::string where = opt.replay + ": /data/" + opt.episode;
   if (!reader.Has(opt.episode)) {
     const auto& names = reader.episode_names();
     Fail(where, "no such episode (the file has " + std::to_string(names.size()) + ": " +
                     (names.empty() ? std::string("none") : names.front() + " .. " + names.back()) + ")");
   }
-  const learning::Episode ep = reader.Read(opt.episode);
+  const dataset::Episode ep = reader.Read(opt.episode);
   auto model = scene::LoadModel(opt.scene);
-  const learning::DatasetInfo& info = reader.info();
+  const dataset::DatasetInfo& info = reader.info();
   if (info.control_hz != model->control_hz || info.physics_hz != model->physics_hz)
     Fail(opt.replay, "/data: recorded at " + std::to_string(info.control_hz) + " Hz control, " +
                          std::to_string(info.physics_hz) + " Hz physics; the scene runs at " +
@@ -99,7 +99,7 @@ int Replay(const Options& opt) {
     PrintObs(controller, initial, 0);
   }
   apps::Progress progress("pg-sim", n);
-  apps::ReplayOptions ro;
+  rollout::ReplayOptions ro;
   ro.verify = opt.verify;
   ro.steps = n;
   ro.on_step = [&](int64_t t, const physics::World& w) {
@@ -109,7 +109,7 @@ int Replay(const Options& opt) {
       std::printf("step %lld state-hash: %s\n", static_cast<long long>(t + 1), HexDigest(physics::Hash(w.GetState())).c_str());
     if (!opt.print_obs && opt.hash_every == 0) progress.Update(t + 1);
   };
-  const apps::ReplayResult r = apps::ReplayEpisode(controller, &world, ep, where, ro);
+  const rollout::ReplayResult r = rollout::ReplayEpisode(controller, &world, ep, where, ro);
   progress.Finish();
   if (rec) rec->Close();
   bool ok = true;

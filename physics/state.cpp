@@ -5,8 +5,8 @@
 #include <sstream>
 #include <type_traits>
 
-#include "scene/error.h"
-#include "scene/hash.h"
+#include "core/error.h"
+#include "core/hash.h"
 
 namespace pg::physics {
 

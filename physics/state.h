@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "scene/model.h"
-#include "scene/rng.h"
+#include "core/rng.h"
 
 namespace pg::physics {
 

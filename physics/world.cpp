@@ -26,7 +26,7 @@
 #include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 
-#include "scene/error.h"
+#include "core/error.h"
 #include "scene/kinematics.h"
 
 #ifndef BT_USE_DOUBLE_PRECISION

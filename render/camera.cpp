@@ -3,7 +3,7 @@
 #include <cmath>
 #include <string>
 
-#include "scene/error.h"
+#include "core/error.h"
 
 namespace pg::render {
 

@@ -15,8 +15,8 @@
 #include <utility>
 
 #include "physics/world.h"
-#include "scene/error.h"
-#include "scene/hash.h"
+#include "core/error.h"
+#include "core/hash.h"
 
 namespace pg::render {
 

@@ -15,7 +15,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
-#include "scene/error.h"
+#include "core/error.h"
 
 namespace fs = std::filesystem;
 

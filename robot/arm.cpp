@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "scene/error.h"
+#include "core/error.h"
 
 namespace pg::robot {
 

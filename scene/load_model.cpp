@@ -14,22 +14,13 @@
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 
-#include "scene/error.h"
-#include "scene/hash.h"
+#include "core/error.h"
+#include "core/hash.h"
 #include "scene/model.h"
 
 namespace fs = std::filesystem;
 
 namespace pg {
-
-void Fail(const std::string& where, const std::string& what) { throw Error(where + ": " + what); }
-
-std::string HexDigest(uint64_t h) {
-  static const char* kHex = "0123456789abcdef";
-  std::string s(16, '0');
-  for (int i = 15; i >= 0; --i, h >>= 4) s[i] = kHex[h & 15];
-  return s;
-}
 
 namespace scene {
 namespace {

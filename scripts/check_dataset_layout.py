@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Checks a Playground dataset file against the layout of learning/dataset.h, as h5py sees it.
+"""Checks a Playground dataset file against the layout of dataset/dataset.h, as h5py sees it.
 
 Usage: /usr/bin/python3 scripts/check_dataset_layout.py FILE.h5 [FILE.h5 ...]
 

@@ -9,6 +9,7 @@ packages=(
   libhdf5-dev libosmesa6-dev libopencv-dev
   catch2 libcli11-dev libbenchmark-dev
   python3 python3-h5py python3-numpy
+  libtorch-dev nlohmann-json3-dev libopenblas0-openmp python3-torch ccache
 )
 missing=()
 for p in "${packages[@]}"; do
@@ -21,6 +22,20 @@ if [ ${#missing[@]} -gt 0 ]; then
   $sudo apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
 fi
+# OpenBLAS (OpenMP) as the system BLAS: Debian's default reference BLAS makes torch 12-15x slower.
+for lib in libblas.so.3 liblapack.so.3; do
+  alt=$(update-alternatives --list "${lib}-x86_64-linux-gnu" 2>/dev/null | grep openblas-openmp | head -1 || true)
+  if [ -n "$alt" ] && [ "$(readlink -f /etc/alternatives/${lib}-x86_64-linux-gnu)" != "$(readlink -f "$alt")" ]; then
+    sudo=""
+    [ "$(id -u)" -eq 0 ] || sudo="sudo"
+    $sudo update-alternatives --set "${lib}-x86_64-linux-gnu" "$alt" >&2
+  fi
+done
 jobs=${PG_JOBS:-$(nproc)}
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release > /dev/null
+launcher=()
+if command -v ccache > /dev/null; then
+  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+  export CCACHE_BASEDIR="$PWD"
+fi
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release "${launcher[@]}" > /dev/null
 ninja -C build -j "$jobs" >&2

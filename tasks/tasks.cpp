@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "robot/arm.h"
-#include "scene/error.h"
+#include "core/error.h"
 #include "tasks/thresholds.h"
 
 namespace pg::tasks {

@@ -27,10 +27,10 @@ pg_test(test_robot robot/arm_test.cpp robot/control_test.cpp)
 pg_test(test_tasks tasks/checker_test.cpp)
 target_link_libraries(test_tasks PRIVATE pg_tasks)
 pg_test(test_apps apps/pg_sim_test.cpp apps/common_test.cpp apps/pg_collect_test.cpp)
-target_link_libraries(test_apps PRIVATE pg_apps_common pg_dataset pg_tasks)
+target_link_libraries(test_apps PRIVATE pg_apps_common pg_rollout)
 
 # Datasets, recording/replay, coverage.
-add_subdirectory(learning)
+add_subdirectory(dataset)
 
 if(NOT PG_SKIP_RENDER_TESTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt)
   add_subdirectory(render)

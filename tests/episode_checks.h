@@ -6,7 +6,7 @@
 
 #include <catch2/catch.hpp>
 
-#include "learning/dataset.h"
+#include "dataset/dataset.h"
 
 namespace pg::test {
 
@@ -15,7 +15,7 @@ bool BitEqual(const std::vector<T>& a, const std::vector<T>& b) {
   return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
 }
 
-inline void CheckSameEpisode(const learning::Episode& a, const learning::Episode& b) {
+inline void CheckSameEpisode(const dataset::Episode& a, const dataset::Episode& b) {
   INFO("episode " << a.name);
   CHECK(a.name == b.name);
   CHECK(a.num_samples == b.num_samples);

@@ -16,7 +16,7 @@
 #include "physics/world.h"
 #include "robot/control.h"
 #include "robot/script.h"
-#include "scene/rng.h"
+#include "core/rng.h"
 
 namespace pg::test {
 

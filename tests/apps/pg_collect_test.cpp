@@ -8,7 +8,7 @@
 #include <set>
 #include <thread>
 
-#include "learning/dataset.h"
+#include "dataset/dataset.h"
 #include "tasks/tasks.h"
 #include "test_util.h"
 
@@ -21,7 +21,7 @@ std::string Collect(const std::string& args) { return std::string(PG_COLLECT_EXE
 
 std::string Bytes(const fs::path& p) { return test::ReadBytes(p.string()); }
 
-tasks::Snapshot SnapAt(const learning::Episode& e, int64_t t, bool next) {
+tasks::Snapshot SnapAt(const dataset::Episode& e, int64_t t, bool next) {
   tasks::Snapshot s;
   const auto& obs = next ? e.next_obs_state : e.obs_state;
   for (int i = 0; i < 19; ++i) s.obs[i] = obs[t * 19 + i];
@@ -67,7 +67,7 @@ TEST_CASE("a fresh expert set: every demo passes its checker and replays bit-exa
   const auto r = test::Run(Collect("expert --demos 1 --val 0 --test 0 --seed 11 --out " + out));
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
-  const learning::Dataset d = learning::ReadDataset(out);
+  const dataset::Dataset d = dataset::ReadDataset(out);
   REQUIRE(d.episodes.size() == tasks::AllTasks().size());
   std::set<std::string> seen;
   for (const auto& e : d.episodes) {

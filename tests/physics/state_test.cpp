@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "scene/error.h"
+#include "core/error.h"
 #include "test_util.h"
 
 using namespace pg;

@@ -13,8 +13,8 @@
 #include "render/camera.h"
 #include "render/renderer.h"
 #include "render/video.h"
-#include "scene/error.h"
-#include "scene/hash.h"
+#include "core/error.h"
+#include "core/hash.h"
 
 namespace pg::render {
 namespace {

@@ -9,7 +9,7 @@
 
 #include "physics/world.h"
 #include "render/video.h"
-#include "scene/error.h"
+#include "core/error.h"
 
 namespace fs = std::filesystem;
 

@@ -1,7 +1,7 @@
-# obs/rgb: dataset images (learning/dataset.h), pg-render and pg-collect --obs rgb (Catch2 v2).
+# obs/rgb: dataset images (dataset/dataset.h), pg-render and pg-collect --obs rgb (Catch2 v2).
 pg_test(test_render_data pg_render_test.cpp)
-target_link_libraries(test_render_data PRIVATE pg_render pg_record)
-target_include_directories(test_render_data PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/tests/learning)
+target_link_libraries(test_render_data PRIVATE pg_render pg_rollout)
+target_include_directories(test_render_data PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/tests/dataset)
 target_compile_definitions(test_render_data PRIVATE PG_RENDER_EXE="$<TARGET_FILE:pg-render>")
 add_dependencies(test_render_data pg-render)
 

@@ -12,11 +12,11 @@
 
 #include <H5Cpp.h>
 
-#include "learning/dataset.h"
+#include "dataset/dataset.h"
 #include "physics/state.h"
 #include "render/renderer.h"
-#include "scene/error.h"
-#include "scene/hash.h"
+#include "core/error.h"
+#include "core/hash.h"
 #include "synthetic.h"
 #include "episode_checks.h"
 #include "h5_edit.h"
@@ -51,7 +51,7 @@ std::string CopyOf(const std::string& from, const fs::path& to) {
 }
 
 // Everything but the images.
-void CheckSameButImages(const learning::Episode& a, const learning::Episode& b) { test::CheckSameEpisode(a, b); }
+void CheckSameButImages(const dataset::Episode& a, const dataset::Episode& b) { test::CheckSameEpisode(a, b); }
 
 // One line on stderr, naming every needle.
 void CheckOneLineError(const test::ProcessResult& r, int code, const std::vector<std::string>& needles) {
@@ -84,7 +84,7 @@ bool Running(int pid) {
   return close != std::string::npos && close + 2 < line.size() && line[close + 2] != 'Z';
 }
 
-std::vector<uint8_t> Frame(const learning::Episode& e, int64_t t) {
+std::vector<uint8_t> Frame(const dataset::Episode& e, int64_t t) {
   const size_t b = static_cast<size_t>(e.rgb_height) * e.rgb_width * 3;
   return std::vector<uint8_t>(e.rgb.begin() + t * b, e.rgb.begin() + (t + 1) * b);
 }
@@ -93,16 +93,16 @@ std::vector<uint8_t> Frame(const learning::Episode& e, int64_t t) {
 
 TEST_CASE("obs/rgb round trips through the dataset writer and reader", "[render-data][dataset]") {
   test::TempDir dir;
-  learning::Episode a = test::SyntheticEpisode("demo_0", 7, 1, 3);
+  dataset::Episode a = test::SyntheticEpisode("demo_0", 7, 1, 3);
   a.rgb_height = 5, a.rgb_width = 4;
   for (size_t i = 0; i < 7u * 5 * 4 * 3; ++i) a.rgb.push_back(static_cast<uint8_t>(i * 37 + i / 11));
-  const learning::Episode b = test::SyntheticEpisode("demo_1", 3, 2, 3);  // no images
+  const dataset::Episode b = test::SyntheticEpisode("demo_1", 3, 2, 3);  // no images
   const std::string p = (dir.path / "rgb.h5").string(), q = (dir.path / "rgb2.h5").string();
-  learning::WriteDataset(p, test::SyntheticInfo(), {a, b}, {{"train", {"demo_0", "demo_1"}}});
-  learning::WriteDataset(q, test::SyntheticInfo(), {a, b}, {{"train", {"demo_0", "demo_1"}}});
+  dataset::WriteDataset(p, test::SyntheticInfo(), {a, b}, {{"train", {"demo_0", "demo_1"}}});
+  dataset::WriteDataset(q, test::SyntheticInfo(), {a, b}, {{"train", {"demo_0", "demo_1"}}});
   CHECK(Bytes(p) == Bytes(q));  // byte-reproducible with images too
 
-  const learning::Dataset d = learning::ReadDataset(p);
+  const dataset::Dataset d = dataset::ReadDataset(p);
   REQUIRE(d.episodes.size() == 2);
   CheckSameButImages(d.episodes[0], a);
   CHECK(d.episodes[0].rgb == a.rgb);
@@ -110,7 +110,7 @@ TEST_CASE("obs/rgb round trips through the dataset writer and reader", "[render-
   CHECK(d.episodes[0].rgb_width == 4);
   CHECK(!d.episodes[1].has_rgb());
 
-  const learning::DatasetReader r(p);
+  const dataset::DatasetReader r(p);
   int h = 0, w = 0;
   CHECK(r.HasRgb("demo_0", &h, &w));
   CHECK((h == 5 && w == 4));
@@ -138,13 +138,13 @@ TEST_CASE("obs/rgb round trips through the dataset writer and reader", "[render-
   }
 
   SECTION("the writer refuses inconsistent images") {
-    learning::Episode bad = a;
+    dataset::Episode bad = a;
     bad.rgb.pop_back();
-    CHECK_THROWS_WITH(learning::WriteDataset((dir.path / "x.h5").string(), test::SyntheticInfo(), {bad}, {}),
+    CHECK_THROWS_WITH(dataset::WriteDataset((dir.path / "x.h5").string(), test::SyntheticInfo(), {bad}, {}),
                       Catch::Contains("/data/demo_0/obs/rgb: expected 7 x 5 x 4 x 3 bytes (420), got 419"));
     bad = a;
     bad.rgb_width = 0;
-    CHECK_THROWS_WITH(learning::WriteDataset((dir.path / "x.h5").string(), test::SyntheticInfo(), {bad}, {}),
+    CHECK_THROWS_WITH(dataset::WriteDataset((dir.path / "x.h5").string(), test::SyntheticInfo(), {bad}, {}),
                       Catch::Contains("/data/demo_0/obs/rgb: image size 5 x 0"));
     CHECK(!fs::exists(dir.path / "x.h5"));
   }
@@ -156,7 +156,7 @@ TEST_CASE("obs/rgb round trips through the dataset writer and reader", "[render-
       const std::string e = CopyOf(p, dir.path / "edited.h5");
       Edit(e, [&](hid_t f) { Replace(f, "/data/demo_0/obs/rgb", dims, type); });
       try {
-        learning::ReadDataset(e);
+        dataset::ReadDataset(e);
         FAIL("no error");
       } catch (const Error& ex) {
         const std::string what = ex.what();
@@ -164,7 +164,7 @@ TEST_CASE("obs/rgb round trips through the dataset writer and reader", "[render-
         CHECK(what.find(e + ": /data/demo_0/obs/rgb: ") == 0);
         CHECK(what.find('\n') == std::string::npos);
       }
-      const learning::DatasetReader er(e);
+      const dataset::DatasetReader er(e);
       CHECK_THROWS_WITH(er.HasRgb("demo_0"), Catch::Contains("/data/demo_0/obs/rgb: "));
     }
   }
@@ -182,7 +182,7 @@ TEST_CASE("pg-render adds obs/rgb and changes nothing else", "[render-data][pg-r
   CHECK(Bytes(in) == before);  // --out leaves the input alone
   CHECK(Leftovers(dir.path) == 0);
 
-  const learning::Dataset a = learning::ReadDataset(in), b = learning::ReadDataset(out);
+  const dataset::Dataset a = dataset::ReadDataset(in), b = dataset::ReadDataset(out);
   CHECK(a.info.kind == b.info.kind);
   CHECK(a.info.env_json == b.info.env_json);
   CHECK(a.info.config_json == b.info.config_json);
@@ -195,7 +195,7 @@ TEST_CASE("pg-render adds obs/rgb and changes nothing else", "[render-data][pg-r
   const auto model = test::ShippedModel();
   render::Renderer renderer(model, 32, 32);
   for (size_t i = 0; i < a.episodes.size(); ++i) {
-    const learning::Episode& e = b.episodes[i];
+    const dataset::Episode& e = b.episodes[i];
     CheckSameButImages(a.episodes[i], e);
     CHECK(!a.episodes[i].has_rgb());
     REQUIRE(e.rgb_height == 32);
@@ -268,7 +268,7 @@ TEST_CASE("pg-collect --obs rgb writes the same bytes as pg-collect + pg-render"
     INFO(c.err);
     REQUIRE(c.exit_code == 0);
     CHECK(Bytes(rgb) == Bytes(rendered));
-    const learning::DatasetReader r(rgb);
+    const dataset::DatasetReader r(rgb);
     int h = 0, w = 0;
     CHECK(r.HasRgb(r.episode_names().front(), &h, &w));
     CHECK((h == 32 && w == 32));
@@ -277,7 +277,7 @@ TEST_CASE("pg-collect --obs rgb writes the same bytes as pg-collect + pg-render"
   const std::string s = (dir.path / "s.h5").string();
   REQUIRE(test::Run(Collect("play --minutes 0.2 --slot-minutes 0.1 --seed 3 --obs state --out " + s)).exit_code == 0);
   CHECK(Bytes(s) == Bytes(BasePlay()));
-  CHECK(!learning::DatasetReader(s).HasRgb("demo_0"));
+  CHECK(!dataset::DatasetReader(s).HasRgb("demo_0"));
   const auto bad = test::Run(Collect("random --minutes 0.1 --obs depth --out " + s));
   CHECK(bad.exit_code != 0);
 }
@@ -315,10 +315,10 @@ TEST_CASE("pg-render: bad input exits 2 with one line naming file and dataset, a
     CHECK(Bytes(p) == before);
   }
   SECTION("a stored action that does not reproduce the stored observations") {
-    learning::Dataset d = learning::ReadDataset(BasePlay());
+    dataset::Dataset d = dataset::ReadDataset(BasePlay());
     d.episodes[1].actions[40 * 8 + 0] += 0.01;  // demo_1, step 40: the next observation differs
     const std::string p = (dir.path / "altered.h5").string(), out = (dir.path / "out.h5").string();
-    learning::WriteDataset(p, d.info, d.episodes, d.masks);
+    dataset::WriteDataset(p, d.info, d.episodes, d.masks);
     CheckOneLineError(test::Run(RenderCmd(p + " --size 16 --out " + out)), 1,
                       {p + ": /data/demo_1/next_obs/state: step 40 ", "re-simulation differs"});
     CHECK(!fs::exists(out));
@@ -347,8 +347,8 @@ TEST_CASE("a pg-render killed mid-run leaves the input intact and no partial out
     for (int i = 0; i < 100 && Running(pid); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
     // The input is either untouched or (if pg-render finished first) a complete rendered file.
     const std::string now = Bytes(in);
-    if (now != before) CHECK(learning::DatasetReader(in).HasRgb("demo_0"));
-    if (fs::exists(out)) CHECK(learning::DatasetReader(out).HasRgb("demo_1"));
+    if (now != before) CHECK(dataset::DatasetReader(in).HasRgb("demo_0"));
+    if (fs::exists(out)) CHECK(dataset::DatasetReader(out).HasRgb("demo_1"));
     std::vector<fs::path> tmp;  // what a SIGKILL may leave: a temporary under its own name
     for (const auto& f : fs::directory_iterator(dir.path))
       if (f.path().filename().string().find(".tmp-") != std::string::npos) tmp.push_back(f.path());

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "scene/error.h"
+#include "core/error.h"
 #include "test_util.h"
 
 using namespace pg;

@@ -5,7 +5,7 @@
 #include <regex>
 #include <sstream>
 
-#include "scene/error.h"
+#include "core/error.h"
 #include "test_util.h"
 
 using namespace pg;

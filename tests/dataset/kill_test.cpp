@@ -9,8 +9,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "learning/dataset.h"
-#include "scene/error.h"
+#include "dataset/dataset.h"
+#include "core/error.h"
 #include "test_util.h"
 
 using namespace pg;
@@ -32,7 +32,7 @@ pid_t Spawn(const std::vector<std::string>& args) {
 
 }  // namespace
 
-TEST_CASE("a dataset writer killed mid-write leaves no file under the final name", "[learning][dataset][atomic]") {
+TEST_CASE("a dataset writer killed mid-write leaves no file under the final name", "[dataset][dataset][atomic]") {
   test::TempDir dir;
   const std::string path = (dir.path / "big.h5").string();
   // 100 episodes x 3000 steps = 300k samples: several seconds of writing.
@@ -60,7 +60,7 @@ TEST_CASE("a dataset writer killed mid-write leaves no file under the final name
   CHECK(fs::exists(tmp));  // the half-written temporary is all that remains
   // Reading the half-written temporary is a clean one-line error, not a crash.
   try {
-    learning::ReadDataset(tmp);
+    dataset::ReadDataset(tmp);
     FAIL("a half-written file read without error");
   } catch (const Error& e) {
     const std::string what = e.what();
@@ -78,5 +78,5 @@ TEST_CASE("a dataset writer killed mid-write leaves no file under the final name
   CHECK(WEXITSTATUS(status) == 0);
   CHECK(fs::exists(path));
   CHECK_FALSE(fs::exists(path + ".tmp-" + std::to_string(pid2)));
-  CHECK(learning::ReadDataset(path).total == 600);
+  CHECK(dataset::ReadDataset(path).total == 600);
 }

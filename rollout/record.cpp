@@ -1,14 +1,14 @@
-#include "apps/record.h"
+#include "rollout/record.h"
 
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 
 #include "apps/common.h"
-#include "scene/error.h"
-#include "scene/hash.h"
+#include "core/error.h"
+#include "core/hash.h"
 
-namespace pg::apps {
+namespace pg::rollout {
 namespace {
 
 std::string Num(double v) {
@@ -52,7 +52,7 @@ void EpisodeRecorder::Keyframe(const physics::World& world) {
 }
 
 void EpisodeRecorder::Begin(const physics::World& world) {
-  e_ = learning::Episode();
+  e_ = dataset::Episode();
   steps_ = 0;
   begun_ = true;
   Keyframe(world);
@@ -77,15 +77,15 @@ void EpisodeRecorder::Step(physics::World* world, const robot::Action& action) {
   }
 }
 
-learning::Episode EpisodeRecorder::Finish(const std::string& name, const std::string& task, uint64_t seed, bool success) {
+dataset::Episode EpisodeRecorder::Finish(const std::string& name, const std::string& task, uint64_t seed, bool success) {
   if (!begun_) Fail("EpisodeRecorder", "Finish() before Begin()");
   if (steps_ == 0) Fail("EpisodeRecorder", "episode '" + name + "' has no steps");
   if (e_.keyframe_steps.back() != steps_) {  // the state after the last action
     e_.keyframe_steps.push_back(steps_);
     e_.keyframe_states.push_back(physics::Serialize(last_));
   }
-  learning::Episode out = std::move(e_);
-  e_ = learning::Episode();
+  dataset::Episode out = std::move(e_);
+  e_ = dataset::Episode();
   last_ = physics::State();
   out.name = name;
   out.task = task;
@@ -121,9 +121,9 @@ std::string EnvArgsJson(const scene::Model& m) {
   return j;
 }
 
-learning::DatasetInfo MakeDatasetInfo(const scene::Model& model, const std::string& kind, uint64_t seed,
+dataset::DatasetInfo MakeDatasetInfo(const scene::Model& model, const std::string& kind, uint64_t seed,
                                       const std::string& config_json) {
-  learning::DatasetInfo i;
+  dataset::DatasetInfo i;
   i.kind = kind;
   i.env_json = EnvArgsJson(model);
   i.config_json = config_json;
@@ -137,7 +137,7 @@ learning::DatasetInfo MakeDatasetInfo(const scene::Model& model, const std::stri
   return i;
 }
 
-ReplayResult ReplayEpisode(const robot::Controller& c, physics::World* world, const learning::Episode& e,
+ReplayResult ReplayEpisode(const robot::Controller& c, physics::World* world, const dataset::Episode& e,
                            const std::string& where, const ReplayOptions& opt) {
   const scene::Model& model = world->model();
   ReplayResult r;
@@ -208,4 +208,4 @@ ReplayResult ReplayEpisode(const robot::Controller& c, physics::World* world, co
   return r;
 }
 
-}  // namespace pg::apps
+}  // namespace pg::rollout

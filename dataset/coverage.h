@@ -24,11 +24,11 @@
 #include <unordered_set>
 #include <vector>
 
-namespace pg::learning {
+namespace pg::dataset {
 class DatasetReader;
 }
 
-namespace pg::tasks {
+namespace pg::dataset {
 
 constexpr int kCoverageDims = 11;
 constexpr int kCoverageBins = 10;
@@ -79,7 +79,7 @@ struct CoverageCurve {
 // Walks the episodes of a dataset in collection order. Sample t of an episode (its observation
 // before action t) takes 1 / control_hz of collection time; the observation after the episode's
 // last action is counted with its last sample. Stops after `max_minutes` of collection time.
-CoverageCurve ComputeCoverage(const learning::DatasetReader& reader, double every_s = 30,
+CoverageCurve ComputeCoverage(const dataset::DatasetReader& reader, double every_s = 30,
                               double max_minutes = std::numeric_limits<double>::infinity());
 
 // Cells of `curve` at `minutes` (the last point at or before it).
@@ -89,4 +89,4 @@ int64_t CellsAt(const CoverageCurve& curve, double minutes);
 // labels, a legend. Byte-reproducible for equal inputs.
 std::vector<uint8_t> PlotCoveragePng(const std::vector<CoverageCurve>& curves, int width = 960, int height = 600);
 
-}  // namespace pg::tasks
+}  // namespace pg::dataset

@@ -1,4 +1,4 @@
-// learning/dataset: write -> read round trip, byte-reproducible files, and bad input.
+// dataset/dataset: write -> read round trip, byte-reproducible files, and bad input.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -8,8 +8,8 @@
 
 #include <H5Cpp.h>
 
-#include "learning/dataset.h"
-#include "scene/error.h"
+#include "dataset/dataset.h"
+#include "core/error.h"
 #include "synthetic.h"
 #include "episode_checks.h"
 #include "h5_edit.h"
@@ -23,20 +23,20 @@ namespace {
 using test::ReadBytes;
 using test::WriteBytes;
 
-std::vector<learning::Episode> ThreeEpisodes() {
+std::vector<dataset::Episode> ThreeEpisodes() {
   // Written out of natural order on purpose; 5000 samples span several chunks.
   return {test::SyntheticEpisode("demo_10", 5000, 3, 150), test::SyntheticEpisode("demo_0", 1, 1, 150),
           test::SyntheticEpisode("demo_2", 301, 2, 150)};
 }
 
-const learning::Masks kMasks = {{"train", {"demo_0", "demo_10"}}, {"val", {"demo_2"}}};
+const dataset::Masks kMasks = {{"train", {"demo_0", "demo_10"}}, {"val", {"demo_2"}}};
 
-void CheckSame(const learning::Episode& a, const learning::Episode& b) { test::CheckSameEpisode(a, b); }
+void CheckSame(const dataset::Episode& a, const dataset::Episode& b) { test::CheckSameEpisode(a, b); }
 
 // Expects ReadDataset to throw a one-line pg::Error containing every needle.
 void ExpectReadError(const std::string& path, const std::vector<std::string>& needles) {
   try {
-    learning::ReadDataset(path);
+    dataset::ReadDataset(path);
     FAIL("no error reading " << path);
   } catch (const Error& e) {
     const std::string what = e.what();
@@ -68,16 +68,16 @@ void SetIntAttr(hid_t file, const std::string& obj, const std::string& name, int
 
 }  // namespace
 
-TEST_CASE("dataset write -> read round trip is bit-exact", "[learning][dataset]") {
+TEST_CASE("dataset write -> read round trip is bit-exact", "[dataset][dataset]") {
   test::TempDir dir;
   const std::string path = (dir.path / "rt.h5").string();
   const auto eps = ThreeEpisodes();
-  const learning::DatasetInfo info = test::SyntheticInfo();
-  learning::WriteDataset(path, info, eps, kMasks);
+  const dataset::DatasetInfo info = test::SyntheticInfo();
+  dataset::WriteDataset(path, info, eps, kMasks);
   REQUIRE(fs::exists(path));
   for (const auto& f : fs::directory_iterator(dir.path)) CHECK(f.path().filename() == "rt.h5");  // no temporaries left
 
-  const learning::Dataset d = learning::ReadDataset(path);
+  const dataset::Dataset d = dataset::ReadDataset(path);
   CHECK(d.info.kind == info.kind);
   CHECK(d.info.env_json == info.env_json);
   CHECK(d.info.config_json == info.config_json);
@@ -96,43 +96,43 @@ TEST_CASE("dataset write -> read round trip is bit-exact", "[learning][dataset]"
   CHECK(d.episodes[1].name == "demo_2");
   CHECK(d.episodes[2].name == "demo_10");
   for (const auto& e : eps) {
-    const learning::Episode* r = d.Find(e.name);
+    const dataset::Episode* r = d.Find(e.name);
     REQUIRE(r);
     CheckSame(e, *r);
   }
 
   // The lazy reader gives the same, and the observation-only read.
-  learning::DatasetReader reader(path);
+  dataset::DatasetReader reader(path);
   CHECK(reader.NumSamples("demo_10") == 5000);
   CheckSame(eps[2], reader.Read("demo_2"));
-  const learning::Episode o = reader.ReadObservations("demo_10");
+  const dataset::Episode o = reader.ReadObservations("demo_10");
   CHECK(test::BitEqual(o.obs_state, eps[0].obs_state));
   CHECK(test::BitEqual(o.next_obs_state, eps[0].next_obs_state));
   CHECK_THROWS_AS(reader.Read("demo_3"), Error);
 }
 
-TEST_CASE("expert tasks and empty masks round trip", "[learning][dataset]") {
+TEST_CASE("expert tasks and empty masks round trip", "[dataset][dataset]") {
   test::TempDir dir;
   const std::string path = (dir.path / "expert.h5").string();
-  const std::vector<learning::Episode> eps{test::SyntheticEpisode("demo_0", 20, 1, 5, "open_drawer"),
+  const std::vector<dataset::Episode> eps{test::SyntheticEpisode("demo_0", 20, 1, 5, "open_drawer"),
                                            test::SyntheticEpisode("demo_1", 30, 2, 100, "push_red_button")};
-  learning::WriteDataset(path, test::SyntheticInfo("expert"), eps, {{"train", {"demo_0", "demo_1"}}, {"test", {}}});
-  const learning::Dataset d = learning::ReadDataset(path);
+  dataset::WriteDataset(path, test::SyntheticInfo("expert"), eps, {{"train", {"demo_0", "demo_1"}}, {"test", {}}});
+  const dataset::Dataset d = dataset::ReadDataset(path);
   CHECK(d.episodes[0].task == "open_drawer");
   CHECK(d.episodes[1].task == "push_red_button");
   CHECK(d.masks.at("test").empty());
   CHECK(d.masks.count("val") == 0);
   // An expert episode without a task is refused.
-  CHECK_THROWS_WITH(learning::WriteDataset((dir.path / "bad.h5").string(), test::SyntheticInfo("expert"),
+  CHECK_THROWS_WITH(dataset::WriteDataset((dir.path / "bad.h5").string(), test::SyntheticInfo("expert"),
                                            {test::SyntheticEpisode("demo_0", 5, 1)}, {}),
                     Catch::Contains("needs a task"));
 }
 
-TEST_CASE("the same inputs give byte-identical files", "[learning][dataset][determinism]") {
+TEST_CASE("the same inputs give byte-identical files", "[dataset][dataset][determinism]") {
   test::TempDir dir;
   const std::string a = (dir.path / "a.h5").string(), b = (dir.path / "b.h5").string();
-  learning::WriteDataset(a, test::SyntheticInfo(), ThreeEpisodes(), kMasks);
-  learning::WriteDataset(b, test::SyntheticInfo(), ThreeEpisodes(), kMasks);
+  dataset::WriteDataset(a, test::SyntheticInfo(), ThreeEpisodes(), kMasks);
+  dataset::WriteDataset(b, test::SyntheticInfo(), ThreeEpisodes(), kMasks);
   const std::string ba = ReadBytes(a), bb = ReadBytes(b);
   CHECK(ba.size() > 100000);
   CHECK(ba == bb);
@@ -144,30 +144,30 @@ TEST_CASE("the same inputs give byte-identical files", "[learning][dataset][dete
   CHECK(ReadBytes(c) == ReadBytes(e));
 }
 
-TEST_CASE("a file written by an earlier build still reads the same", "[learning][dataset][golden]") {
+TEST_CASE("a file written by an earlier build still reads the same", "[dataset][dataset][golden]") {
   // tests/data/tiny_play.h5 = pg-test-write-dataset --synthetic tiny_play.h5 2 40 5
   const std::string path = std::string(PG_TEST_DATA_DIR) + "/tiny_play.h5";
-  const learning::Dataset d = learning::ReadDataset(path);
+  const dataset::Dataset d = dataset::ReadDataset(path);
   REQUIRE(d.episodes.size() == 2);
   CHECK(d.info.seed == 5);
   for (int i = 0; i < 2; ++i) CheckSame(test::SyntheticEpisode("demo_" + std::to_string(i), 40, 5000 + i), d.episodes[i]);
 }
 
-TEST_CASE("natural order of episode names", "[learning][dataset]") {
-  CHECK(learning::NaturalLess("demo_2", "demo_10"));
-  CHECK_FALSE(learning::NaturalLess("demo_10", "demo_2"));
-  CHECK(learning::NaturalLess("demo_9", "demo_10"));
-  CHECK(learning::NaturalLess("demo_1", "demo_01"));  // equal values: the shorter spelling first
-  CHECK(learning::NaturalLess("a", "b"));
-  CHECK(learning::NaturalLess("demo", "demo_0"));
-  CHECK_FALSE(learning::NaturalLess("demo_3", "demo_3"));
+TEST_CASE("natural order of episode names", "[dataset][dataset]") {
+  CHECK(dataset::NaturalLess("demo_2", "demo_10"));
+  CHECK_FALSE(dataset::NaturalLess("demo_10", "demo_2"));
+  CHECK(dataset::NaturalLess("demo_9", "demo_10"));
+  CHECK(dataset::NaturalLess("demo_1", "demo_01"));  // equal values: the shorter spelling first
+  CHECK(dataset::NaturalLess("a", "b"));
+  CHECK(dataset::NaturalLess("demo", "demo_0"));
+  CHECK_FALSE(dataset::NaturalLess("demo_3", "demo_3"));
 }
 
-TEST_CASE("bad files give one-line errors naming the file and the object", "[learning][dataset][bad-input]") {
+TEST_CASE("bad files give one-line errors naming the file and the object", "[dataset][dataset][bad-input]") {
   test::TempDir dir;
   const std::string good = (dir.path / "good.h5").string();
-  const std::vector<learning::Episode> eps{test::SyntheticEpisode("demo_0", 10, 1, 4), test::SyntheticEpisode("demo_1", 12, 2, 4)};
-  learning::WriteDataset(good, test::SyntheticInfo(), eps, {{"train", {"demo_0"}}, {"val", {"demo_1"}}});
+  const std::vector<dataset::Episode> eps{test::SyntheticEpisode("demo_0", 10, 1, 4), test::SyntheticEpisode("demo_1", 12, 2, 4)};
+  dataset::WriteDataset(good, test::SyntheticInfo(), eps, {{"train", {"demo_0"}}, {"val", {"demo_1"}}});
   const std::string bytes = ReadBytes(good);
   auto copy = [&](const std::string& name) {
     const std::string p = (dir.path / name).string();
@@ -307,12 +307,12 @@ TEST_CASE("bad files give one-line errors naming the file and the object", "[lea
   }
 }
 
-TEST_CASE("the writer refuses invalid episodes and leaves no file", "[learning][dataset][bad-input]") {
+TEST_CASE("the writer refuses invalid episodes and leaves no file", "[dataset][dataset][bad-input]") {
   test::TempDir dir;
   const std::string path = (dir.path / "w.h5").string();
-  auto expect = [&](const learning::Episode& e, const std::string& needle, const learning::Masks& masks = {}) {
+  auto expect = [&](const dataset::Episode& e, const std::string& needle, const dataset::Masks& masks = {}) {
     try {
-      learning::WriteDataset(path, test::SyntheticInfo(), {test::SyntheticEpisode("demo_0", 5, 1), e}, masks);
+      dataset::WriteDataset(path, test::SyntheticInfo(), {test::SyntheticEpisode("demo_0", 5, 1), e}, masks);
       FAIL("no error");
     } catch (const Error& err) {
       const std::string what = err.what();
@@ -323,7 +323,7 @@ TEST_CASE("the writer refuses invalid episodes and leaves no file", "[learning][
     }
     CHECK(fs::is_empty(dir.path));  // neither the file nor a temporary
   };
-  learning::Episode e = test::SyntheticEpisode("demo_1", 8, 2, 3);
+  dataset::Episode e = test::SyntheticEpisode("demo_1", 8, 2, 3);
   {
     auto b = e;
     b.actions.pop_back();
@@ -368,20 +368,20 @@ TEST_CASE("the writer refuses invalid episodes and leaves no file", "[learning][
   // Bad dataset attributes.
   auto info = test::SyntheticInfo();
   info.env_json = "{\"env_name\": \"Playground\"";
-  CHECK_THROWS_WITH(learning::WriteDataset(path, info, {e}, {}), Catch::Contains("env_args: invalid JSON"));
+  CHECK_THROWS_WITH(dataset::WriteDataset(path, info, {e}, {}), Catch::Contains("env_args: invalid JSON"));
   info = test::SyntheticInfo("teleop");
-  CHECK_THROWS_WITH(learning::WriteDataset(path, info, {e}, {}), Catch::Contains("kind: 'teleop' is not one of"));
+  CHECK_THROWS_WITH(dataset::WriteDataset(path, info, {e}, {}), Catch::Contains("kind: 'teleop' is not one of"));
   info = test::SyntheticInfo();
   info.obs_names.pop_back();
-  CHECK_THROWS_WITH(learning::WriteDataset(path, info, {e}, {}), Catch::Contains("obs_names: expected 19 names, got 18"));
+  CHECK_THROWS_WITH(dataset::WriteDataset(path, info, {e}, {}), Catch::Contains("obs_names: expected 19 names, got 18"));
   CHECK(fs::is_empty(dir.path));
 }
 
-TEST_CASE("an unfinished writer leaves nothing behind", "[learning][dataset]") {
+TEST_CASE("an unfinished writer leaves nothing behind", "[dataset][dataset]") {
   test::TempDir dir;
   const std::string path = (dir.path / "u.h5").string();
   {
-    learning::DatasetWriter w(path, test::SyntheticInfo());
+    dataset::DatasetWriter w(path, test::SyntheticInfo());
     w.Add(test::SyntheticEpisode("demo_0", 100, 1));
     CHECK(fs::exists(w.temp_path()));
     CHECK_FALSE(fs::exists(path));
@@ -389,10 +389,10 @@ TEST_CASE("an unfinished writer leaves nothing behind", "[learning][dataset]") {
   CHECK(fs::is_empty(dir.path));
 }
 
-TEST_CASE("damaged bytes anywhere give a pg::Error or a valid read, never a crash", "[learning][dataset][bad-input]") {
+TEST_CASE("damaged bytes anywhere give a pg::Error or a valid read, never a crash", "[dataset][dataset][bad-input]") {
   test::TempDir dir;
   const std::string good = (dir.path / "good.h5").string();
-  learning::WriteDataset(good, test::SyntheticInfo(), {test::SyntheticEpisode("demo_0", 30, 1, 10)}, {{"train", {"demo_0"}}});
+  dataset::WriteDataset(good, test::SyntheticInfo(), {test::SyntheticEpisode("demo_0", 30, 1, 10)}, {{"train", {"demo_0"}}});
   const std::string bytes = ReadBytes(good);
   const std::string p = (dir.path / "damaged.h5").string();
   int errors = 0, reads = 0;
@@ -403,7 +403,7 @@ TEST_CASE("damaged bytes anywhere give a pg::Error or a valid read, never a cras
     WriteBytes(p, b);
     INFO("32 bytes of 0xff at offset " << off);
     try {
-      learning::ReadDataset(p);
+      dataset::ReadDataset(p);
       ++reads;  // hit unused space or padding
     } catch (const Error& e) {
       ++errors;
@@ -416,10 +416,10 @@ TEST_CASE("damaged bytes anywhere give a pg::Error or a valid read, never a cras
   CHECK(errors > 10);
 }
 
-TEST_CASE("the seal: a changed byte, an unfinished or edited file", "[learning][dataset][bad-input]") {
+TEST_CASE("the seal: a changed byte, an unfinished or edited file", "[dataset][dataset][bad-input]") {
   test::TempDir dir;
   const std::string good = (dir.path / "good.h5").string();
-  learning::WriteDataset(good, test::SyntheticInfo(), {test::SyntheticEpisode("demo_0", 30, 1, 10)}, {});
+  dataset::WriteDataset(good, test::SyntheticInfo(), {test::SyntheticEpisode("demo_0", 30, 1, 10)}, {});
   const std::string bytes = ReadBytes(good);
   CHECK(bytes.rfind("PGDATASET1 sealed fnv1a64=", 0) == 0);
   const std::string p = (dir.path / "x.h5").string();
@@ -459,11 +459,11 @@ TEST_CASE("the seal: a changed byte, an unfinished or edited file", "[learning][
     H5Gclose(g);
     H5Fclose(f2);
     ExpectReadError(p, {"modified after it was written"});
-    learning::Seal(p, p);
-    CHECK(learning::ReadDataset(p).masks.empty());
+    dataset::Seal(p, p);
+    CHECK(dataset::ReadDataset(p).masks.empty());
     std::string b = ReadBytes(p);
     std::fill(b.begin(), b.begin() + 512, '\0');
     WriteBytes(p, b);
-    CHECK(learning::ReadDataset(p).episodes.size() == 1);
+    CHECK(dataset::ReadDataset(p).episodes.size() == 1);
   }
 }

@@ -10,7 +10,7 @@
 #include <H5Cpp.h>
 #include <catch2/catch.hpp>
 
-#include "learning/dataset.h"
+#include "dataset/dataset.h"
 
 namespace pg::test {
 
@@ -20,7 +20,7 @@ inline void EditH5(const std::string& path, const std::function<void(hid_t)>& f)
   REQUIRE(file >= 0);
   f(file);
   REQUIRE(H5Fclose(file) >= 0);
-  learning::Seal(path, path);
+  dataset::Seal(path, path);
 }
 
 // Replaces (or creates) dataset `obj` with one of shape `dims` and HDF5 type `type`, filled with

@@ -5,10 +5,10 @@
 #include <fstream>
 #include <regex>
 
-#include "apps/record.h"
-#include "learning/dataset.h"
-#include "scene/error.h"
-#include "scene/hash.h"
+#include "rollout/record.h"
+#include "dataset/dataset.h"
+#include "core/error.h"
+#include "core/hash.h"
 #include "test_util.h"
 
 using namespace pg;
@@ -17,7 +17,7 @@ namespace fs = std::filesystem;
 namespace {
 
 struct Recorded {
-  learning::Episode episode;
+  dataset::Episode episode;
   uint64_t final_hash = 0;
   physics::State initial;
 };
@@ -33,7 +33,7 @@ Recorded RecordTour(const robot::Controller& c, int64_t steps, double perturb, u
       robot::Interpolate(c.HoldAction(r.initial), robot::Script("tour"), c.model().control_hz);
   REQUIRE(static_cast<int64_t>(actions.size()) >= steps);
   actions.resize(steps);
-  apps::EpisodeRecorder rec(c, keyframe_every);
+  rollout::EpisodeRecorder rec(c, keyframe_every);
   rec.Begin(world);
   for (const auto& a : actions) rec.Step(&world, a);
   CHECK(rec.steps() == steps);
@@ -47,10 +47,10 @@ std::string Sim(const std::string& args) { return std::string(PG_SIM_EXE) + " " 
 
 }  // namespace
 
-TEST_CASE("EpisodeRecorder records observations, actions, lamps and keyframes", "[learning][record]") {
+TEST_CASE("EpisodeRecorder records observations, actions, lamps and keyframes", "[dataset][record]") {
   const robot::Controller c(test::ShippedModel());
   const Recorded r = RecordTour(c, 200, 0.0, 1);
-  const learning::Episode& e = r.episode;
+  const dataset::Episode& e = r.episode;
   REQUIRE(e.num_samples == 200);
   CHECK(e.actions.size() == 200 * 8);
   CHECK(e.obs_state.size() == 200 * 19);
@@ -69,26 +69,26 @@ TEST_CASE("EpisodeRecorder records observations, actions, lamps and keyframes", 
   CHECK(std::memcmp(o0.data(), e.obs_state.data(), sizeof o0) == 0);
   for (int64_t t = 0; t + 1 < e.num_samples; ++t)
     REQUIRE(std::memcmp(&e.next_obs_state[t * 19], &e.obs_state[(t + 1) * 19], 19 * sizeof(double)) == 0);
-  CHECK_NOTHROW(learning::ValidateEpisode(e, "recorded"));
+  CHECK_NOTHROW(dataset::ValidateEpisode(e, "recorded"));
 
   // Finish leaves the recorder empty; a new Begin starts afresh; Finish without steps is refused.
-  apps::EpisodeRecorder rec(c, 10);
+  rollout::EpisodeRecorder rec(c, 10);
   physics::World world(c.model_ptr());
   rec.Begin(world);
   CHECK_THROWS_AS(rec.Finish("demo_1", "", 0, false), Error);
-  CHECK_THROWS_AS(apps::EpisodeRecorder(c, 0), Error);
+  CHECK_THROWS_AS(rollout::EpisodeRecorder(c, 0), Error);
 }
 
-TEST_CASE("the recorder stores the commanded action, not the clipped one", "[learning][record]") {
+TEST_CASE("the recorder stores the commanded action, not the clipped one", "[dataset][record]") {
   const robot::Controller c(test::ShippedModel());
   physics::World world(c.model_ptr());
-  apps::EpisodeRecorder rec(c);
+  rollout::EpisodeRecorder rec(c);
   rec.Begin(world);
   robot::Action a = c.HoldAction(world.GetState());
   a[2] = 5.0;  // far above the workspace: clipped by the controller
   rec.Step(&world, a);
   CHECK(world.GetState().actions_clipped == 1);
-  const learning::Episode e = rec.Finish("demo_0", "", 0, false);
+  const dataset::Episode e = rec.Finish("demo_0", "", 0, false);
   CHECK(e.actions[2] == 5.0);
   CHECK(e.rewards.back() == 0.0);
   // A non-finite action is refused before anything is recorded.
@@ -98,13 +98,13 @@ TEST_CASE("the recorder stores the commanded action, not the clipped one", "[lea
   CHECK(rec.steps() == 0);
 }
 
-TEST_CASE("ReplayEpisode reproduces a recorded episode bit for bit", "[learning][record][determinism]") {
+TEST_CASE("ReplayEpisode reproduces a recorded episode bit for bit", "[dataset][record][determinism]") {
   const robot::Controller c(test::ShippedModel());
   const Recorded r = RecordTour(c, 200, 0.03, 4, 60);
   physics::World world(c.model_ptr());
-  apps::ReplayOptions opt;
+  rollout::ReplayOptions opt;
   opt.verify = true;
-  const apps::ReplayResult res = apps::ReplayEpisode(c, &world, r.episode, "demo_0", opt);
+  const rollout::ReplayResult res = rollout::ReplayEpisode(c, &world, r.episode, "demo_0", opt);
   INFO(res.first_mismatch);
   CHECK(res.mismatches == 0);
   CHECK(res.steps == 200);
@@ -112,22 +112,22 @@ TEST_CASE("ReplayEpisode reproduces a recorded episode bit for bit", "[learning]
   CHECK(res.checked_values == 200 * (19 + 3 + 19));
   CHECK(res.final_hash == r.final_hash);
   // A changed value is found and located.
-  learning::Episode bad = r.episode;
+  dataset::Episode bad = r.episode;
   bad.next_obs_state[42 * 19 + 10] += 1e-12;
   physics::World w2(c.model_ptr());
-  const apps::ReplayResult res2 = apps::ReplayEpisode(c, &w2, bad, "demo_0", opt);
+  const rollout::ReplayResult res2 = rollout::ReplayEpisode(c, &w2, bad, "demo_0", opt);
   CHECK(res2.mismatches == 1);
   CHECK(res2.first_mismatch.find("demo_0/next_obs/state: step 42 column 10 (block_z)") == 0);
 }
 
 TEST_CASE("pg-sim --replay --verify passes on a recorded dataset and fails on an altered one",
-          "[learning][record][pg-sim]") {
+          "[dataset][record][pg-sim]") {
   const robot::Controller c(test::ShippedModel());
   const Recorded r = RecordTour(c, 200, 0.02, 9);
   test::TempDir dir;
   const std::string path = (dir.path / "rec.h5").string();
-  const learning::DatasetInfo info = apps::MakeDatasetInfo(c.model(), "play", 9, "{}");
-  learning::WriteDataset(path, info, {r.episode}, {{"train", {"demo_0"}}});
+  const dataset::DatasetInfo info = rollout::MakeDatasetInfo(c.model(), "play", 9, "{}");
+  dataset::WriteDataset(path, info, {r.episode}, {{"train", {"demo_0"}}});
 
   {
     const test::ProcessResult p = test::Run(Sim("--replay " + path + " --episode demo_0 --verify"));
@@ -146,15 +146,15 @@ TEST_CASE("pg-sim --replay --verify passes on a recorded dataset and fails on an
     CHECK(test::LastLine(q.out) == "state-hash: " + HexDigest(physics::Hash(at150)));
   }
 
-  auto altered = [&](const std::string& name, const std::function<void(learning::Episode*)>& change) {
-    learning::Episode e = r.episode;
+  auto altered = [&](const std::string& name, const std::function<void(dataset::Episode*)>& change) {
+    dataset::Episode e = r.episode;
     change(&e);
     const std::string p = (dir.path / name).string();
-    learning::WriteDataset(p, info, {e}, {});
+    dataset::WriteDataset(p, info, {e}, {});
     return test::Run(Sim("--replay " + p + " --episode demo_0 --verify"));
   };
   {
-    const test::ProcessResult p = altered("obs.h5", [](learning::Episode* e) { e->obs_state[17 * 19 + 9] += 1e-9; });
+    const test::ProcessResult p = altered("obs.h5", [](dataset::Episode* e) { e->obs_state[17 * 19 + 9] += 1e-9; });
     INFO(p.out << p.err);
     CHECK(p.exit_code == 1);
     CHECK(p.out.find("verify: MISMATCH at ") != std::string::npos);
@@ -162,25 +162,25 @@ TEST_CASE("pg-sim --replay --verify passes on a recorded dataset and fails on an
     CHECK(std::regex_match(test::LastLine(p.out), std::regex("state-hash: [0-9a-f]{16}")));
   }
   {
-    const test::ProcessResult p = altered("lights.h5", [](learning::Episode* e) { e->lights[199 * 3 + 1] ^= 1; });
+    const test::ProcessResult p = altered("lights.h5", [](dataset::Episode* e) { e->lights[199 * 3 + 1] ^= 1; });
     CHECK(p.exit_code == 1);
     CHECK(p.out.find("obs/lights: step 199 column 1") != std::string::npos);
   }
   {
     // A keyframe state that still deserializes but differs (the last 8 bytes: part of the rng).
-    const test::ProcessResult p = altered("key.h5", [](learning::Episode* e) { e->keyframe_states[1].back() ^= 0x40; });
+    const test::ProcessResult p = altered("key.h5", [](dataset::Episode* e) { e->keyframe_states[1].back() ^= 0x40; });
     INFO(p.out << p.err);
     CHECK(p.exit_code == 1);
     CHECK(p.out.find("states: keyframe 1 (step 150) differs") != std::string::npos);
   }
 }
 
-TEST_CASE("pg-sim --replay: missing episode and bad files are one-line errors", "[learning][record][pg-sim][bad-input]") {
+TEST_CASE("pg-sim --replay: missing episode and bad files are one-line errors", "[dataset][record][pg-sim][bad-input]") {
   const robot::Controller c(test::ShippedModel());
   const Recorded r = RecordTour(c, 20, 0.0, 2);
   test::TempDir dir;
   const std::string path = (dir.path / "rec.h5").string();
-  learning::WriteDataset(path, apps::MakeDatasetInfo(c.model(), "play", 2, "{}"), {r.episode}, {});
+  dataset::WriteDataset(path, rollout::MakeDatasetInfo(c.model(), "play", 2, "{}"), {r.episode}, {});
   auto one_line = [](const test::ProcessResult& p) { return std::count(p.err.begin(), p.err.end(), '\n') == 1; };
   {
     const test::ProcessResult p = test::Run(Sim("--replay " + path + " --episode demo_7 --verify"));

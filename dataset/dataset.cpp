@@ -1,4 +1,4 @@
-#include "learning/dataset.h"
+#include "dataset/dataset.h"
 
 #include <algorithm>
 #include <cctype>
@@ -15,10 +15,10 @@
 
 #include <H5Cpp.h>
 
-#include "scene/error.h"
-#include "scene/hash.h"
+#include "core/error.h"
+#include "core/hash.h"
 
-namespace pg::learning {
+namespace pg::dataset {
 namespace {
 
 // ---------------------------------------------------------------------------------------------
@@ -808,7 +808,7 @@ DatasetReader::DatasetReader(const std::string& path) : path_(path), impl_(new I
           std::strlen(hex) != 16)
         Fail(path, "not a readable HDF5 file (damaged header: '" + line.substr(0, 60) + "')");
       const unsigned long long have = static_cast<unsigned long long>(st.st_size);
-      const std::string edited = "; learning::Seal() re-seals a file edited on purpose)";
+      const std::string edited = "; dataset::Seal() re-seals a file edited on purpose)";
       if (have < bytes)
         Fail(path, "not a readable HDF5 file (truncated: " + std::to_string(have) + " bytes, the writer sealed " +
                        std::to_string(bytes) + ")");
@@ -1027,4 +1027,4 @@ Dataset ReadDataset(const std::string& path) {
   return d;
 }
 
-}  // namespace pg::learning
+}  // namespace pg::dataset

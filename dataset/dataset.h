@@ -2,7 +2,7 @@
 // keyframe states that make every episode exactly replayable.
 //
 // This library knows nothing of Bullet, torch or the robot: observations, actions and physics
-// states are plain numbers and bytes here. apps/record.h fills Episodes from a simulation.
+// states are plain numbers and bytes here. rollout/record.h fills Episodes from a simulation.
 //
 // File layout (N = num_samples of an episode, K = its number of keyframes):
 //   /data                      attrs: total (i64, sum of num_samples), env_args (JSON str), kind
@@ -43,7 +43,7 @@
 #include <string>
 #include <vector>
 
-namespace pg::learning {
+namespace pg::dataset {
 
 constexpr int kActionCols = 8;
 constexpr int kObsCols = 19;
@@ -187,4 +187,4 @@ Dataset ReadDataset(const std::string& path);
 // Episode names in natural order ("demo_2" before "demo_10").
 bool NaturalLess(const std::string& a, const std::string& b);
 
-}  // namespace pg::learning
+}  // namespace pg::dataset

@@ -5,13 +5,13 @@
 #include <string>
 #include <vector>
 
-#include "learning/dataset.h"
-#include "scene/rng.h"
+#include "dataset/dataset.h"
+#include "core/rng.h"
 
 namespace pg::test {
 
-inline learning::DatasetInfo SyntheticInfo(const std::string& kind = "play", uint64_t seed = 7) {
-  learning::DatasetInfo i;
+inline dataset::DatasetInfo SyntheticInfo(const std::string& kind = "play", uint64_t seed = 7) {
+  dataset::DatasetInfo i;
   i.kind = kind;
   i.env_json = "{\"env_name\": \"Playground\", \"type\": \"synthetic\", \"env_kwargs\": {\"note\": \"caf\\u00e9 \\\"quoted\\\"\"}}";
   i.config_json = "{\"episodes\": 3, \"nested\": {\"list\": [1, 2.5e-3, true, null, \"s\"]}}";
@@ -20,27 +20,27 @@ inline learning::DatasetInfo SyntheticInfo(const std::string& kind = "play", uin
   i.model_hash = 0x0123456789abcdefull;
   i.seed = seed;
   i.git = "0123abc";
-  for (int k = 0; k < learning::kObsCols; ++k) i.obs_names.push_back("obs_" + std::to_string(k));
-  for (int k = 0; k < learning::kActionCols; ++k) i.action_names.push_back("act_" + std::to_string(k));
+  for (int k = 0; k < dataset::kObsCols; ++k) i.obs_names.push_back("obs_" + std::to_string(k));
+  for (int k = 0; k < dataset::kActionCols; ++k) i.action_names.push_back("act_" + std::to_string(k));
   i.obs_names[8] = "block_x";
   return i;
 }
 
 // n samples of random numbers; keyframes every `every` steps (and at n), each a few hundred
 // random bytes.
-inline learning::Episode SyntheticEpisode(const std::string& name, int64_t n, uint64_t seed, int64_t every = 150,
+inline dataset::Episode SyntheticEpisode(const std::string& name, int64_t n, uint64_t seed, int64_t every = 150,
                                           const std::string& task = "") {
   Rng rng(seed);
-  learning::Episode e;
+  dataset::Episode e;
   e.name = name;
   e.num_samples = n;
   e.seed = seed;
   e.task = task;
   for (int64_t t = 0; t < n; ++t) {
-    for (int k = 0; k < learning::kActionCols; ++k) e.actions.push_back(rng.Uniform(-1, 1));
-    for (int k = 0; k < learning::kObsCols; ++k) e.obs_state.push_back(rng.Uniform(-1, 1));
-    for (int k = 0; k < learning::kObsCols; ++k) e.next_obs_state.push_back(rng.Uniform(-1, 1));
-    for (int k = 0; k < learning::kLightCols; ++k) e.lights.push_back(rng.Bernoulli(0.3) ? 1 : 0);
+    for (int k = 0; k < dataset::kActionCols; ++k) e.actions.push_back(rng.Uniform(-1, 1));
+    for (int k = 0; k < dataset::kObsCols; ++k) e.obs_state.push_back(rng.Uniform(-1, 1));
+    for (int k = 0; k < dataset::kObsCols; ++k) e.next_obs_state.push_back(rng.Uniform(-1, 1));
+    for (int k = 0; k < dataset::kLightCols; ++k) e.lights.push_back(rng.Bernoulli(0.3) ? 1 : 0);
     e.rewards.push_back(t + 1 == n ? 1.0 : 0.0);
     e.dones.push_back(t + 1 == n ? 1 : 0);
   }

@@ -1,4 +1,4 @@
-#include "tasks/coverage.h"
+#include "dataset/coverage.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,10 +8,10 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "learning/dataset.h"
-#include "scene/error.h"
+#include "dataset/dataset.h"
+#include "core/error.h"
 
-namespace pg::tasks {
+namespace pg::dataset {
 
 const std::array<CoverageDim, kCoverageDims>& CoverageDims() {
   static const std::array<CoverageDim, kCoverageDims> d{{
@@ -52,7 +52,7 @@ std::array<int, kCoverageDims> CoverageDigits(uint64_t cell) {
   return out;
 }
 
-CoverageCurve ComputeCoverage(const learning::DatasetReader& reader, double every_s, double max_minutes) {
+CoverageCurve ComputeCoverage(const dataset::DatasetReader& reader, double every_s, double max_minutes) {
   if (!(every_s > 0)) Fail("coverage", "the reporting interval must be positive");
   const double hz = reader.info().control_hz;
   CoverageCurve c;
@@ -70,11 +70,11 @@ CoverageCurve ComputeCoverage(const learning::DatasetReader& reader, double ever
   c.points.push_back({0.0, 0});
   for (const std::string& name : reader.episode_names()) {
     if (k >= max_samples) break;
-    const learning::Episode e = reader.ReadObservations(name);
+    const dataset::Episode e = reader.ReadObservations(name);
     for (int64_t t = 0; t < e.num_samples && k < max_samples; ++t) {
-      counter.Add(&e.obs_state[t * learning::kObsCols]);
+      counter.Add(&e.obs_state[t * dataset::kObsCols]);
       ++k;
-      if (t == e.num_samples - 1) counter.Add(&e.next_obs_state[t * learning::kObsCols]);
+      if (t == e.num_samples - 1) counter.Add(&e.next_obs_state[t * dataset::kObsCols]);
       if (k >= mark(next)) {
         c.points.push_back({k / hz / 60.0, counter.cells()});
         while (k >= mark(next)) ++next;
@@ -218,4 +218,4 @@ std::vector<uint8_t> PlotCoveragePng(const std::vector<CoverageCurve>& curves, i
   return png;
 }
 
-}  // namespace pg::tasks
+}  // namespace pg::dataset

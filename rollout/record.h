@@ -1,4 +1,4 @@
-// Recording episodes from the simulator into learning::Episode, and replaying them exactly.
+// Recording episodes from the simulator into dataset::Episode, and replaying them exactly.
 //
 // An EpisodeRecorder drives a physics::World through a robot::Controller. Per control step t it
 // stores the observation and lamp states before the action, the action *as commanded* (not the
@@ -16,11 +16,11 @@
 #include <string>
 #include <vector>
 
-#include "learning/dataset.h"
+#include "dataset/dataset.h"
 #include "physics/world.h"
 #include "robot/control.h"
 
-namespace pg::apps {
+namespace pg::rollout {
 
 class EpisodeRecorder {
  public:
@@ -34,7 +34,7 @@ class EpisodeRecorder {
   // The recorded episode: dones = 1 at the last step, rewards = 1 there if `success`, else 0.
   // Adds the final state as a keyframe if it is not one already. Throws pg::Error if no step was
   // recorded. The recorder is then empty until the next Begin().
-  learning::Episode Finish(const std::string& name, const std::string& task, uint64_t seed, bool success);
+  dataset::Episode Finish(const std::string& name, const std::string& task, uint64_t seed, bool success);
 
   int64_t steps() const { return steps_; }
   int64_t keyframe_every() const { return keyframe_every_; }
@@ -46,7 +46,7 @@ class EpisodeRecorder {
   bool begun_ = false;
   int64_t steps_ = 0;
   std::array<int, 3> lamp_button_{};  // Model::buttons index of the red, green, blue lamp
-  learning::Episode e_;
+  dataset::Episode e_;
   physics::State last_;  // the state after the last recorded action
 };
 
@@ -57,7 +57,7 @@ std::array<uint8_t, 3> Lights(const scene::Model& model, const physics::State& s
 // observation and action names and the action bounds.
 std::string EnvArgsJson(const scene::Model& model);
 // The dataset attributes for `model`: rates, model hash, names, env_args, the build's git hash.
-learning::DatasetInfo MakeDatasetInfo(const scene::Model& model, const std::string& kind, uint64_t seed,
+dataset::DatasetInfo MakeDatasetInfo(const scene::Model& model, const std::string& kind, uint64_t seed,
                                       const std::string& config_json);
 
 // Exact re-simulation of a stored episode.
@@ -80,6 +80,6 @@ struct ReplayResult {
 // replays its actions. `where` prefixes messages ("file.h5: /data/demo_0"). Throws pg::Error if a
 // stored state cannot be deserialized for this model.
 ReplayResult ReplayEpisode(const robot::Controller& controller, physics::World* world,
-                           const learning::Episode& episode, const std::string& where, const ReplayOptions& opt);
+                           const dataset::Episode& episode, const std::string& where, const ReplayOptions& opt);
 
-}  // namespace pg::apps
+}  // namespace pg::rollout

@@ -14,8 +14,8 @@
 #include <H5Cpp.h>
 
 #include "apps/common.h"
-#include "apps/record.h"
-#include "scene/error.h"
+#include "rollout/record.h"
+#include "core/error.h"
 #include "synthetic.h"
 #include "test_util.h"
 
@@ -34,8 +34,8 @@ int HelperMain(int argc, char** argv) {
     const int episodes = std::atoi(argv[3]);
     const int64_t steps = std::atoll(argv[4]);
     const uint64_t seed = argc >= 6 ? std::strtoull(argv[5], nullptr, 10) : 1;
-    learning::DatasetWriter w(out, test::SyntheticInfo("play", seed));
-    learning::Masks masks;
+    dataset::DatasetWriter w(out, test::SyntheticInfo("play", seed));
+    dataset::Masks masks;
     for (int i = 0; i < episodes; ++i) {
       const std::string name = "demo_" + std::to_string(i);
       w.Add(test::SyntheticEpisode(name, steps, seed * 1000 + i));
@@ -48,8 +48,8 @@ int HelperMain(int argc, char** argv) {
     const int64_t steps = std::atoll(argv[3]);
     auto model = scene::LoadModel(scene::DefaultScenePath());
     robot::Controller c(model);
-    learning::DatasetWriter w(out, apps::MakeDatasetInfo(*model, "play", 3, "{\"steps\": " + std::to_string(steps) + "}"));
-    apps::EpisodeRecorder rec(c, 50);
+    dataset::DatasetWriter w(out, rollout::MakeDatasetInfo(*model, "play", 3, "{\"steps\": " + std::to_string(steps) + "}"));
+    rollout::EpisodeRecorder rec(c, 50);
     for (int i = 0; i < 2; ++i) {
       Rng rng(100 + i);
       physics::World world(model);
@@ -71,15 +71,15 @@ int HelperMain(int argc, char** argv) {
     robot::Controller c(model);
     physics::World world(model);
     const auto actions = test::ContactRichActions(c, static_cast<size_t>(steps), 11);
-    apps::EpisodeRecorder rec(c);
+    rollout::EpisodeRecorder rec(c);
     auto t0 = Clock::now();
     rec.Begin(world);
     for (const auto& a : actions) rec.Step(&world, a);
-    learning::Episode e = rec.Finish("demo_0", "", 11, false);
+    dataset::Episode e = rec.Finish("demo_0", "", 11, false);
     const double t_rec = secs(t0);
     t0 = Clock::now();
     {
-      learning::DatasetWriter w(out, apps::MakeDatasetInfo(*model, "play", 11, "{}"));
+      dataset::DatasetWriter w(out, rollout::MakeDatasetInfo(*model, "play", 11, "{}"));
       for (int i = 0; i < episodes; ++i) {
         e.name = "demo_" + std::to_string(i);
         w.Add(e);
@@ -88,9 +88,9 @@ int HelperMain(int argc, char** argv) {
     }
     const double t_write = secs(t0);
     t0 = Clock::now();
-    const learning::Dataset d = learning::ReadDataset(out);
+    const dataset::Dataset d = dataset::ReadDataset(out);
     const double t_read = secs(t0);
-    const learning::DatasetReader r(out);
+    const dataset::DatasetReader r(out);
     t0 = Clock::now();
     int64_t n = 0;
     for (const auto& name : r.episode_names()) n += r.ReadObservations(name).num_samples;

@@ -9,14 +9,14 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "learning/dataset.h"
-#include "scene/error.h"
+#include "dataset/dataset.h"
+#include "core/error.h"
 #include "synthetic.h"
-#include "tasks/coverage.h"
+#include "dataset/coverage.h"
 #include "test_util.h"
 
 using namespace pg;
-using tasks::CoverageBin;
+using dataset::CoverageBin;
 namespace fs = std::filesystem;
 
 namespace {
@@ -25,13 +25,13 @@ namespace {
 std::array<double, 19> Obs() {
   std::array<double, 19> o{};
   for (int i = 0; i < 19; ++i) o[i] = 0.123 * i;  // robot columns: irrelevant
-  for (const auto& d : tasks::CoverageDims()) o[d.column] = d.lo + 0.05 * (d.hi - d.lo);
+  for (const auto& d : dataset::CoverageDims()) o[d.column] = d.lo + 0.05 * (d.hi - d.lo);
   return o;
 }
 
 }  // namespace
 
-TEST_CASE("coverage bins: edges, interior, clamping", "[learning][coverage]") {
+TEST_CASE("coverage bins: edges, interior, clamping", "[dataset][coverage]") {
   CHECK(CoverageBin(0.0, 0, 1) == 0);
   CHECK(CoverageBin(0.0999, 0, 1) == 0);
   CHECK(CoverageBin(0.1, 0, 1) == 1);
@@ -55,8 +55,8 @@ TEST_CASE("coverage bins: edges, interior, clamping", "[learning][coverage]") {
   CHECK(CoverageBin(0.0, -M_PI, M_PI) == 5);
 }
 
-TEST_CASE("coverage dimensions are the 11 object columns with the documented ranges", "[learning][coverage]") {
-  const auto& d = tasks::CoverageDims();
+TEST_CASE("coverage dimensions are the 11 object columns with the documented ranges", "[dataset][coverage]") {
+  const auto& d = dataset::CoverageDims();
   std::vector<int> cols;
   for (const auto& x : d) cols.push_back(x.column);
   CHECK(cols == std::vector<int>{8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18});
@@ -70,23 +70,23 @@ TEST_CASE("coverage dimensions are the 11 object columns with the documented ran
   for (int i = 6; i < 11; ++i) CHECK((d[i].lo == 0.0 && d[i].hi == 1.0));
 }
 
-TEST_CASE("coverage cells: digits, and counting distinct cells", "[learning][coverage]") {
+TEST_CASE("coverage cells: digits, and counting distinct cells", "[dataset][coverage]") {
   auto o = Obs();
-  CHECK(tasks::CoverageCell(o.data()) == 0);
+  CHECK(dataset::CoverageCell(o.data()) == 0);
   o[8] = 0.549;    // block_x -> bin 9, the most significant digit
   o[18] = 0.35;    // button_blue -> bin 3, the least significant
   o[14] = 0.75;    // door -> bin 7
-  const uint64_t cell = tasks::CoverageCell(o.data());
+  const uint64_t cell = dataset::CoverageCell(o.data());
   CHECK(cell == 90000070003ull);
-  const auto digits = tasks::CoverageDigits(cell);
+  const auto digits = dataset::CoverageDigits(cell);
   CHECK(digits == std::array<int, 11>{9, 0, 0, 0, 0, 0, 7, 0, 0, 0, 3});
-  CHECK(tasks::CoverageCell(Obs().data()) != cell);
+  CHECK(dataset::CoverageCell(Obs().data()) != cell);
   // The largest cell fits: all nines.
   auto top = Obs();
-  for (const auto& d : tasks::CoverageDims()) top[d.column] = d.hi;
-  CHECK(tasks::CoverageCell(top.data()) == 99999999999ull);
+  for (const auto& d : dataset::CoverageDims()) top[d.column] = d.hi;
+  CHECK(dataset::CoverageCell(top.data()) == 99999999999ull);
 
-  tasks::CoverageCounter c;
+  dataset::CoverageCounter c;
   auto a = Obs();
   CHECK(c.Add(a.data()));
   CHECK_FALSE(c.Add(a.data()));
@@ -111,12 +111,12 @@ TEST_CASE("coverage cells: digits, and counting distinct cells", "[learning][cov
   CHECK(c.cells() == 4);
 }
 
-TEST_CASE("coverage curves over a dataset, in collection order and truncated", "[learning][coverage]") {
+TEST_CASE("coverage curves over a dataset, in collection order and truncated", "[dataset][coverage]") {
   test::TempDir dir;
   // Two episodes at 30 Hz: demo_0 of 60 s, demo_1 of 45 s. The door walks through its bins:
   // demo_0 visits a new cell every 10 s of samples (6 cells); demo_1 revisits door bins 0 and 1,
   // then moves the block (door bins 1 and 0 again: 2 new cells); its last next_obs adds one more.
-  std::vector<learning::Episode> eps{test::SyntheticEpisode("demo_0", 1800, 1), test::SyntheticEpisode("demo_1", 1350, 2)};
+  std::vector<dataset::Episode> eps{test::SyntheticEpisode("demo_0", 1800, 1), test::SyntheticEpisode("demo_1", 1350, 2)};
   for (auto& e : eps)
     for (int64_t t = 0; t < e.num_samples; ++t) {
       const auto o = Obs();
@@ -129,10 +129,10 @@ TEST_CASE("coverage curves over a dataset, in collection order and truncated", "
   eps[1].next_obs_state[1349 * 19 + 15] = 0.99;
   const std::string path = (dir.path / "cov.h5").string();
   // Written in reverse: collection order is by name.
-  learning::WriteDataset(path, test::SyntheticInfo("play"), {eps[1], eps[0]}, {});
-  const learning::DatasetReader reader(path);
+  dataset::WriteDataset(path, test::SyntheticInfo("play"), {eps[1], eps[0]}, {});
+  const dataset::DatasetReader reader(path);
 
-  const tasks::CoverageCurve c = tasks::ComputeCoverage(reader, 30);
+  const dataset::CoverageCurve c = dataset::ComputeCoverage(reader, 30);
   CHECK(c.kind == "play");
   CHECK(c.label == "cov.h5");
   CHECK(c.samples == 3150);
@@ -147,18 +147,18 @@ TEST_CASE("coverage curves over a dataset, in collection order and truncated", "
   CHECK(c.points[3].cells == 6);  // demo_1's first 900 samples revisit door bins 0 and 1
   CHECK(c.points[4].minutes == Approx(1.75));
   CHECK(c.points[4].cells == 9);
-  CHECK(tasks::CellsAt(c, 1.2) == 6);
+  CHECK(dataset::CellsAt(c, 1.2) == 6);
 
-  const tasks::CoverageCurve t = tasks::ComputeCoverage(reader, 30, 0.75);
+  const dataset::CoverageCurve t = dataset::ComputeCoverage(reader, 30, 0.75);
   CHECK(t.samples == 1350);
   CHECK(t.cells == 5);
   CHECK(t.points.back().minutes == Approx(0.75));
 
   // The plot: a PNG of the requested size with each curve's colour in it, byte-reproducible.
-  tasks::CoverageCurve other = t;
+  dataset::CoverageCurve other = t;
   other.label = "other.h5";
-  const std::vector<uint8_t> png = tasks::PlotCoveragePng({c, other});
-  CHECK(png == tasks::PlotCoveragePng({c, other}));
+  const std::vector<uint8_t> png = dataset::PlotCoveragePng({c, other});
+  CHECK(png == dataset::PlotCoveragePng({c, other}));
   const cv::Mat img = cv::imdecode(png, cv::IMREAD_COLOR);
   REQUIRE(!img.empty());
   CHECK(img.cols == 960);
@@ -174,11 +174,11 @@ TEST_CASE("coverage curves over a dataset, in collection order and truncated", "
   CHECK(orange > 100);
 }
 
-TEST_CASE("pg-coverage writes a CSV, a plot and a summary", "[learning][coverage][app]") {
+TEST_CASE("pg-coverage writes a CSV, a plot and a summary", "[dataset][coverage][app]") {
   test::TempDir dir;
   const std::string a = (dir.path / "play.h5").string(), b = (dir.path / "rand.h5").string();
-  learning::WriteDataset(a, test::SyntheticInfo("play"), {test::SyntheticEpisode("demo_0", 3600, 1)}, {});
-  learning::WriteDataset(b, test::SyntheticInfo("random"),
+  dataset::WriteDataset(a, test::SyntheticInfo("play"), {test::SyntheticEpisode("demo_0", 3600, 1)}, {});
+  dataset::WriteDataset(b, test::SyntheticInfo("random"),
                          {test::SyntheticEpisode("demo_0", 1000, 2), test::SyntheticEpisode("demo_1", 800, 3)}, {});
   const std::string out = (dir.path / "out").string();
   const std::string exe = PG_COVERAGE_EXE;

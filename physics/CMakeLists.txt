@@ -1,0 +1,5 @@
+# --- physics: Bullet world, State, snapshot/restore ----------------------------------------------
+add_library(pg_physics
+  state.cpp
+  world.cpp)
+target_link_libraries(pg_physics PUBLIC pg_scene PRIVATE PkgConfig::BULLET)
