@@ -9,7 +9,7 @@ function(pg_app name src)
 endfunction()
 
 pg_app(pg-sim pg_sim.cpp pg_rollout pg_render)
-pg_app(pg-collect pg_collect.cpp pg_rollout pg_render)
+pg_app(pg-collect pg_collect.cpp pg_rollout pg_env_camera)
 pg_app(pg-render pg_render.cpp pg_rollout pg_render)
 pg_app(pg-coverage pg_coverage.cpp pg_coverage)
 pg_app(pg-render-frame pg_render_frame.cpp pg_render)

@@ -15,8 +15,11 @@
 
 #include "apps/cli.h"
 #include "apps/common.h"
+#include "render/env_camera.h"
+#include "rollout/agents.h"
+#include "rollout/parallel.h"
 #include "rollout/record.h"
-#include "render/renderer.h"
+#include "rollout/seeds.h"
 #include "core/error.h"
 #include "core/hash.h"
 #include "tasks/experts.h"
@@ -24,36 +27,6 @@
 
 namespace pg {
 namespace {
-
-uint64_t SubSeed(uint64_t seed, uint64_t a, uint64_t b) {
-  Hasher h;
-  h.Bytes(&seed, 8);
-  h.Bytes(&a, 8);
-  h.Bytes(&b, 8);
-  return h.Digest();
-}
-
-// Runs fn(i) for i in [0, n) on `threads` workers; each worker gets its own context from make().
-template <class Ctx, class Make, class Fn>
-void ParallelFor(int threads, int64_t n, Make make, Fn fn) {
-  std::atomic<int64_t> next{0};
-  std::mutex err_mu;
-  std::string error;
-  auto worker = [&] {
-    try {
-      Ctx ctx = make();
-      for (int64_t i; (i = next++) < n;) fn(ctx, i);
-    } catch (const std::exception& e) {
-      std::lock_guard<std::mutex> lock(err_mu);
-      if (error.empty()) error = e.what();
-      next = n;
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 0; t < std::max(1, threads); ++t) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
-  if (!error.empty()) throw Error(error);
-}
 
 struct Common {
   std::string scene = scene::DefaultScenePath();
@@ -65,35 +38,16 @@ struct Common {
   int size = 128;             // image height and width for --obs rgb
 };
 
+// One Env (with a camera for --obs rgb) per worker thread, and its policy.
 struct Worker {
-  std::unique_ptr<physics::World> world, scratch;
-  std::unique_ptr<render::Renderer> renderer;  // --obs rgb only
-  render::Image image;
+  std::unique_ptr<rollout::Env> env;
+  std::unique_ptr<physics::World> scratch;
+  std::unique_ptr<rollout::Policy> policy;
 };
 
-// --obs rgb: one Renderer per worker thread (none for --obs state).
-std::unique_ptr<render::Renderer> MakeRenderer(const Common& c, const std::shared_ptr<const scene::Model>& model) {
+std::unique_ptr<rollout::ImageSource> MakeCamera(const Common& c, const std::shared_ptr<const scene::Model>& model) {
   if (c.obs != "rgb") return nullptr;
-  return std::make_unique<render::Renderer>(model, c.size, c.size);
-}
-
-// --obs rgb: appends the image of the world as it is now (before the next action), from the model's
-// camera, exactly as pg-render renders it from the replay.
-void Capture(Worker& w, std::vector<uint8_t>* rgb) {
-  if (!w.renderer) return;
-  w.renderer->RenderInto(w.world->GetState(), render::CameraSpec::FromModel(w.renderer->model()), &w.image);
-  rgb->insert(rgb->end(), w.image.rgb.begin(), w.image.rgb.end());
-}
-
-// Moves the captured images into the finished episode.
-dataset::Episode WithImages(const Worker& w, std::vector<uint8_t>* rgb, dataset::Episode e) {
-  if (w.renderer) {
-    e.rgb = std::move(*rgb);
-    e.rgb_height = w.renderer->height();
-    e.rgb_width = w.renderer->width();
-  }
-  rgb->clear();
-  return e;
+  return std::make_unique<render::EnvCamera>(model, c.size);
 }
 
 // The resolved collection config stored in the dataset. --threads is left out on purpose: it
@@ -148,33 +102,36 @@ int Expert(const Common& c, int demos, int val, int test, const std::string& onl
       for (int64_t i = have; i < have + more; ++i) jobs.emplace_back(static_cast<int>(k), i);
     }
     if (jobs.empty()) break;
-    ParallelFor<Worker>(c.threads, static_cast<int64_t>(jobs.size()),
-        [&] { return Worker{std::make_unique<physics::World>(model), std::make_unique<physics::World>(model), MakeRenderer(c, model), {}}; },
-        [&](Worker& w, int64_t j) {
+    rollout::OrderedParallel(static_cast<int64_t>(jobs.size()), c.threads, static_cast<int64_t>(jobs.size()),
+        [&] {
+          Worker w;
+          w.env = std::make_unique<rollout::Env>(model, MakeCamera(c, model));
+          w.scratch = std::make_unique<physics::World>(model);
+          w.policy = std::make_unique<rollout::ExpertPolicy>(experts);
+          return w;
+        },
+        [&](Worker& w, int64_t j, const std::atomic<bool>&) {
           const auto [k, i] = jobs[j];
           const tasks::Task t = task_list[k];
-          const uint64_t seed = SubSeed(c.seed, static_cast<uint64_t>(t), static_cast<uint64_t>(i));
-          Rng rng(seed);
-          const physics::State start = experts.SampleStart(t, rng, w.scratch.get());
-          const tasks::Snapshot s0 = tasks::Snap(ctrl, start);
-          tasks::Snapshot goal;
-          const auto path = experts.Plan(t, s0, rng, &goal);
-          auto actions = robot::Interpolate(ctrl.HoldAction(start), path, model->control_hz);
-          for (int h = 0; h < 10; ++h) actions.push_back(actions.back());  // let things come to rest
-          w.world->SetState(start);
-          rollout::EpisodeRecorder rec(ctrl, c.keyframe_every);
-          rec.Begin(*w.world);
-          std::vector<uint8_t> rgb;
-          for (const auto& a : actions) {
-            Capture(w, &rgb);
-            rec.Step(w.world.get(), a);
-          }
-          const bool ok = tasks::Success(t, s0, goal, tasks::Snap(ctrl, w.world->GetState()));
-          Attempt& at = attempts[k][i];
-          at.success = ok;
-          if (ok) at.episode = WithImages(w, &rgb, rec.Finish("", tasks::Name(t), seed, true));
+          // The collector's protocol is rollout::MakeExpertSpec (the tests run the same one).
+          rollout::EpisodeSpec spec = rollout::MakeExpertSpec(experts, t, c.seed, i, w.scratch.get());
+          spec.record = true;
+          spec.keyframe_every = c.keyframe_every;
+          rollout::EpisodeResult r = rollout::RunEpisode(w.env.get(), w.policy.get(), spec);
+          Attempt at;
           at.done = true;
-          if (ok && task_ok[k]++ < need) progress.Update(++collected);
+          at.success = r.success_end;
+          if (at.success) {
+            at.episode = std::move(r.episode);
+            at.episode.task = tasks::Name(t);
+            at.episode.seed = rollout::SubSeed(c.seed, static_cast<uint64_t>(t), static_cast<uint64_t>(i));
+          }
+          if (at.success && task_ok[k]++ < need) progress.Update(++collected);
+          return std::make_pair(j, std::move(at));
+        },
+        [&](int64_t, std::pair<int64_t, Attempt>&& res) {
+          const auto [k, i] = jobs[res.first];
+          attempts[k][i] = std::move(res.second);
         });
     for (size_t k = 0; k < task_list.size(); ++k) {
       if (used[k] >= 0) continue;
@@ -239,41 +196,55 @@ int Continuous(const std::string& kind, const Common& c, double minutes, double 
   std::atomic<int64_t> done{0};
   apps::Progress progress("pg-collect " + kind, total_steps);
   std::atomic<int64_t> behaviours{0}, retries{0}, lost{0};
-  ParallelFor<Worker>(c.threads, slots, [&] { return Worker{std::make_unique<physics::World>(model), nullptr, MakeRenderer(c, model), {}}; },
-      [&](Worker& w, int64_t k) {
+  rollout::OrderedParallel(slots, c.threads, slots,
+      [&] {
+        Worker w;
+        w.env = std::make_unique<rollout::Env>(model, MakeCamera(c, model));
+        if (kind == "play") w.policy = std::make_unique<rollout::PlayPolicy>(w.env->controller());
+        else w.policy = std::make_unique<rollout::RandomPolicy>();
+        return w;
+      },
+      [&](Worker& w, int64_t k, const std::atomic<bool>&) {
+        std::vector<dataset::Episode> episodes;
         const int64_t steps = std::min(slot_steps, total_steps - k * slot_steps);
         int64_t t = 0;
+        auto* play = dynamic_cast<rollout::PlayPolicy*>(w.policy.get());
+        const int64_t b0 = play ? play->behaviours_started() : 0, r0 = play ? play->retries() : 0;
         for (int seg = 0; t < steps; ++seg) {
-          const uint64_t seed = SubSeed(c.seed, static_cast<uint64_t>(k), static_cast<uint64_t>(seg));
+          // Seeding rule: rollout/seeds.h.
+          const uint64_t seed = rollout::SubSeed(c.seed, static_cast<uint64_t>(k), static_cast<uint64_t>(seg));
           Rng rng(seed);
+          rollout::EpisodeSpec spec;
+          spec.name = kind + " slot " + std::to_string(k) + " segment " + std::to_string(seg);
           // Each segment starts from the scene's initial state with the gripper a little off home.
-          w.world->SetState(ctrl.InitialState(rng.Uniform(0.0, 0.03), rng));
-          tasks::PlayGenerator play(ctrl);
-          rollout::EpisodeRecorder rec(ctrl, c.keyframe_every);
-          rec.Begin(*w.world);
-          std::vector<uint8_t> rgb;
-          int64_t n = 0;
-          bool restart = false;
-          while (t < steps && !restart) {
-            const robot::Action a = kind == "play" ? play.Next(w.world->GetState(), rng) : tasks::RandomAction(rng);
-            Capture(w, &rgb);
-            rec.Step(w.world.get(), a);
-            ++t, ++n;
-            if (n % 30 == 0) {
-              progress.Update(done += 30);
-              // A block out of reach ends the segment once it is long enough.
-              if (kind == "play" && n >= min_steps && tasks::Operator::BlockLost(tasks::Snap(ctrl, w.world->GetState()))) {
-                restart = true;
-                ++lost;
-              }
-            }
-          }
-          done += n % 30;
-          behaviours += play.behaviours_started();
-          retries += play.retries();
-          out[k].push_back(WithImages(w, &rgb, rec.Finish("", "", seed, false)));
+          spec.start = ctrl.InitialState(rng.Uniform(0.0, 0.03), rng);
+          spec.policy_seed = rollout::SubSeed(seed, 1, 0);
+          spec.horizon = steps - t;
+          spec.record = true;
+          spec.keyframe_every = c.keyframe_every;
+          bool lost_block = false;
+          spec.terminate = [&](const rollout::Env& env, int64_t n) {
+            if (n % 30 != 0) return false;
+            progress.Update(done += 30);
+            // A block out of reach ends the segment once it is long enough.
+            lost_block = kind == "play" && n >= min_steps && tasks::Operator::BlockLost(env.Snap());
+            return lost_block;
+          };
+          rollout::EpisodeResult r = rollout::RunEpisode(w.env.get(), w.policy.get(), spec);
+          done += r.steps % 30;
+          t += r.steps;
+          if (lost_block) ++lost;
+          r.episode.seed = seed;
+          episodes.push_back(std::move(r.episode));
         }
-      });
+        if (play) {
+          // Counted up to the last Reset plus the current episode.
+          behaviours += play->behaviours_started() - b0;
+          retries += play->retries() - r0;
+        }
+        return episodes;
+      },
+      [&](int64_t k, std::vector<dataset::Episode>&& eps) { out[k] = std::move(eps); });
   progress.Finish();
   dataset::DatasetWriter writer(c.out, rollout::MakeDatasetInfo(*model, kind, c.seed,
       ConfigJson(kind, c, {{"minutes", std::to_string(minutes)}, {"slot_minutes", std::to_string(slot_minutes)},

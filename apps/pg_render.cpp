@@ -25,6 +25,7 @@
 
 #include "apps/cli.h"
 #include "apps/common.h"
+#include "rollout/parallel.h"
 #include "rollout/record.h"
 #include "dataset/dataset.h"
 #include "physics/state.h"
@@ -48,7 +49,6 @@ struct Options {
 
 // One episode's outcome, filled by a worker, consumed in input order by the writing thread.
 struct Slot {
-  bool ready = false;
   int code = 0;        // 0 ok, 1 re-simulation mismatch, 2 bad input / other error
   std::string error;   // one line
   dataset::Episode episode;
@@ -110,159 +110,100 @@ int RenderMain(int argc, char** argv) {
   const int64_t window = 2 * static_cast<int64_t>(threads);
 
   std::mutex h5_mu;  // HDF5 (serial build) is used by one thread at a time
-  std::mutex mu;
-  std::condition_variable cv;
-  std::vector<Slot> slots(static_cast<size_t>(n));
-  int64_t next = 0, written = 0;
-  bool stop = false;         // no new claims
-  std::string fatal;         // a worker could not start
-  std::atomic<bool> cancel{false};  // abandon episodes in progress
   std::atomic<int64_t> frames_done{0};
   apps::Progress progress("pg-render", reader.total(), "frames");
-
-  auto worker = [&] {
+  struct Worker {
     std::unique_ptr<physics::World> world;
     std::unique_ptr<render::Renderer> renderer;
-    try {
-      world = std::make_unique<physics::World>(model);
-      renderer = std::make_unique<render::Renderer>(model, opt.size, opt.size);
-    } catch (const std::exception& e) {
-      std::lock_guard<std::mutex> lock(mu);
-      if (fatal.empty()) fatal = e.what();
-      stop = true;
-      cancel = true;
-      cv.notify_all();
-      return;
-    }
     render::Image img;
-    while (true) {
-      int64_t i;
-      {
-        std::unique_lock<std::mutex> lock(mu);
-        cv.wait(lock, [&] { return stop || next >= n || next < written + window; });
-        if (stop || next >= n) return;
-        i = next++;
-      }
-      Slot s;
-      const std::string where = opt.in + ": /data/" + names[i];
-      try {
-        const auto t0 = Clock::now();
-        {
-          std::lock_guard<std::mutex> lock(h5_mu);
-          s.episode = reader.Read(names[i]);
-        }
-        dataset::Episode& e = s.episode;
-        const auto t1 = Clock::now();
-        s.read_s = Seconds(t0, t1);
-        const int64_t steps = e.num_samples;
-        e.rgb.assign(static_cast<size_t>(steps) * frame_bytes, 0);
-        e.rgb_height = e.rgb_width = opt.size;
-        double render_s = 0;
-        auto draw = [&](const physics::State& st, int64_t t) {
-          const auto r0 = Clock::now();
-          renderer->RenderInto(st, camera, &img);
-          std::memcpy(e.rgb.data() + static_cast<size_t>(t) * frame_bytes, img.rgb.data(), frame_bytes);
-          render_s += Seconds(r0, Clock::now());
-        };
-        // Image 0: the stored initial state, as ReplayEpisode restores it.
-        draw(physics::Deserialize(e.keyframe_states.at(0), *model, where + "/states/bytes[keyframe 0]"), 0);
-        rollout::ReplayOptions ro;
-        ro.verify = true;
-        int64_t reported = 0;
-        ro.on_step = [&](int64_t t, const physics::World& w) {
-          if (cancel) throw Cancelled{};
-          if (t + 1 < steps) draw(w.GetState(), t + 1);
-          if ((t + 1) % 30 == 0 || t + 1 == steps) {
-            progress.Update(frames_done += (t + 1) - reported);
-            reported = t + 1;
-          }
-        };
-        const rollout::ReplayResult r = rollout::ReplayEpisode(ctrl, world.get(), e, where, ro);
-        s.render_s = render_s;
-        s.sim_s = Seconds(t1, Clock::now()) - render_s;
-        if (r.mismatches > 0) {
-          s.code = 1;
-          s.error = r.first_mismatch + " (the re-simulation differs from the stored data: " +
-                    std::to_string(r.mismatches) + " differences in this episode)";
-        }
-      } catch (const Cancelled&) {
-        s.code = 2;
-        s.error = "cancelled";
-      } catch (const std::exception& ex) {
-        s.code = 2;
-        s.error = ex.what();
-      } catch (...) {
-        s.code = 2;
-        s.error = where + ": unexpected error";
-      }
-      if (s.code != 0) s.episode = dataset::Episode();
-      std::lock_guard<std::mutex> lock(mu);
-      // Episodes before i are all claimed and will finish; later ones are not needed.
-      if (s.code != 0) stop = true;
-      slots[i] = std::move(s);
-      slots[i].ready = true;
-      cv.notify_all();
-    }
   };
+  struct StopWriting {};  // thrown by the writer side at the first failed episode (in input order)
 
   dataset::DatasetWriter writer(out, info);  // a temporary next to `out`, renamed by Finish()
-  std::vector<std::thread> pool;
-  for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
-  auto join = [&](bool abandon) {
-    {
-      std::lock_guard<std::mutex> lock(mu);
-      stop = true;
-      if (abandon) cancel = true;
-      cv.notify_all();
-    }
-    for (auto& t : pool)
-      if (t.joinable()) t.join();
-  };
-
-  // Write in input order; the first failing episode in that order decides the message.
   int code = 0;
   std::string error;
   double write_s = 0, sim_s = 0, render_s = 0, read_s = 0;
   uint64_t rgb_bytes = 0;
   try {
-    for (int64_t i = 0; i < n; ++i) {
-      Slot s;
-      {
-        std::unique_lock<std::mutex> lock(mu);
-        cv.wait(lock, [&] { return slots[i].ready || !fatal.empty(); });
-        if (!fatal.empty()) {
-          code = 2;
-          error = fatal;
-          break;
-        }
-        s = std::move(slots[i]);
-        slots[i] = Slot();
-      }
-      if (s.code != 0) {
-        code = s.code;
-        error = s.error;
-        break;
-      }
-      sim_s += s.sim_s;
-      render_s += s.render_s;
-      read_s += s.read_s;
-      rgb_bytes += s.episode.rgb.size();
-      const auto w0 = Clock::now();
-      {
-        std::lock_guard<std::mutex> lock(h5_mu);
-        writer.Add(s.episode);
-      }
-      write_s += Seconds(w0, Clock::now());
-      s = Slot();
-      std::lock_guard<std::mutex> lock(mu);
-      ++written;
-      cv.notify_all();
-    }
-  } catch (...) {
-    join(true);
-    throw;
+    rollout::OrderedParallel(n, threads, window,
+        [&] {
+          Worker w;
+          w.world = std::make_unique<physics::World>(model);
+          w.renderer = std::make_unique<render::Renderer>(model, opt.size, opt.size);
+          return w;
+        },
+        [&](Worker& w, int64_t i, const std::atomic<bool>& cancel) {
+          Slot s;
+          const std::string where = opt.in + ": /data/" + names[i];
+          try {
+            const auto t0 = Clock::now();
+            {
+              std::lock_guard<std::mutex> lock(h5_mu);
+              s.episode = reader.Read(names[i]);
+            }
+            dataset::Episode& e = s.episode;
+            const auto t1 = Clock::now();
+            s.read_s = Seconds(t0, t1);
+            const int64_t steps = e.num_samples;
+            e.rgb.assign(static_cast<size_t>(steps) * frame_bytes, 0);
+            e.rgb_height = e.rgb_width = opt.size;
+            double rs = 0;
+            auto draw = [&](const physics::State& st, int64_t t) {
+              const auto r0 = Clock::now();
+              w.renderer->RenderInto(st, camera, &w.img);
+              std::memcpy(e.rgb.data() + static_cast<size_t>(t) * frame_bytes, w.img.rgb.data(), frame_bytes);
+              rs += Seconds(r0, Clock::now());
+            };
+            // Image 0: the stored initial state, as ReplayEpisode restores it.
+            draw(physics::Deserialize(e.keyframe_states.at(0), *model, where + "/states/bytes[keyframe 0]"), 0);
+            rollout::ReplayOptions ro;
+            ro.verify = true;
+            int64_t reported = 0;
+            ro.on_step = [&](int64_t t, const physics::World& world) {
+              if (cancel) throw Cancelled{};
+              if (t + 1 < steps) draw(world.GetState(), t + 1);
+              if ((t + 1) % 30 == 0 || t + 1 == steps) {
+                progress.Update(frames_done += (t + 1) - reported);
+                reported = t + 1;
+              }
+            };
+            const rollout::ReplayResult r = rollout::ReplayEpisode(ctrl, w.world.get(), e, where, ro);
+            s.render_s = rs;
+            s.sim_s = Seconds(t1, Clock::now()) - rs;
+            if (r.mismatches > 0) {
+              s.code = 1;
+              s.error = r.first_mismatch + " (the re-simulation differs from the stored data: " +
+                        std::to_string(r.mismatches) + " differences in this episode)";
+            }
+          } catch (const Cancelled&) {
+            s.code = 2;
+            s.error = "cancelled";
+          } catch (const std::exception& ex) {
+            s.code = 2;
+            s.error = ex.what();
+          }
+          if (s.code != 0) s.episode = dataset::Episode();
+          return s;
+        },
+        [&](int64_t, Slot&& s) {
+          if (s.code != 0) {
+            code = s.code;
+            error = s.error;
+            throw StopWriting{};
+          }
+          sim_s += s.sim_s;
+          render_s += s.render_s;
+          read_s += s.read_s;
+          rgb_bytes += s.episode.rgb.size();
+          const auto w0 = Clock::now();
+          {
+            std::lock_guard<std::mutex> lock(h5_mu);
+            writer.Add(s.episode);
+          }
+          write_s += Seconds(w0, Clock::now());
+        });
+  } catch (const StopWriting&) {
   }
-  join(code != 0);
   progress.Finish();
   if (code == 2) throw Error(error);  // one line, exit 2; the writer removes its temporary
   if (code == 1) {

@@ -10,3 +10,7 @@ add_library(pg_render
 target_link_libraries(pg_render PUBLIC pg_physics PRIVATE PkgConfig::OSMESA opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
 target_include_directories(pg_render PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(pg_render PRIVATE GL_GLEXT_PROTOTYPES)
+
+# The renderer as a rollout::Env camera.
+add_library(pg_env_camera env_camera.cpp)
+target_link_libraries(pg_env_camera PUBLIC pg_render pg_rollout)

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "physics/free_body.h"
 
 namespace pg::robot {
 
@@ -93,13 +94,7 @@ Observation Controller::Observe(const physics::State& s) const {
   for (int i = 0; i < 3; ++i) o[i] = tcp.translation()[i], o[3 + i] = e[i];
   o[6] = s.q[arm_.finger_dof()[0]];
   o[7] = s.q[arm_.finger_dof()[1]];
-  const auto& com = s.rigid[block_].com;
-  Eigen::Isometry3d x = Eigen::Isometry3d::Identity();
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) x.linear()(i, j) = com.basis[i * 3 + j];
-    x.translation()[i] = com.origin[i];
-  }
-  x = x * model_->bodies[block_body_].links[0].inertial_origin.inverse();
+  const Eigen::Isometry3d x = physics::FreeBodyPose(*model_, s, block_body_);
   const Eigen::Vector3d be = EulerFromMatrix(x.linear());
   for (int i = 0; i < 3; ++i) o[8 + i] = x.translation()[i], o[11 + i] = be[i];
   // Open and pressed amounts, clamped to [0, 1] (contacts can push a joint a fraction of a
@@ -108,6 +103,12 @@ Observation Controller::Observe(const physics::State& s) const {
   for (int k = 0; k < 2; ++k) o[14 + k] = unit(s.q[observed_dof_[k]] / observed_travel_[k]);
   for (int k = 0; k < 3; ++k) o[16 + k] = unit(s.q[button_dof_[k]] / button_travel_[k]);
   return o;
+}
+
+std::array<uint8_t, kLampCount> Controller::Lights(const physics::State& s) const {
+  std::array<uint8_t, kLampCount> l{};
+  for (int k = 0; k < kLampCount; ++k) l[k] = s.light_on.at(button_[k]) ? 1 : 0;
+  return l;
 }
 
 Action Controller::HoldAction(const physics::State& s) const {

@@ -29,6 +29,11 @@ class Controller {
 
   // Observation as a pure function of the state (forward kinematics over the Model).
   Observation Observe(const physics::State& s) const;
+  // Lamp states (red, green, blue: 1 = lit) of a state. The buttons are found by name in the
+  // Model once (constructor), so a reordered scene file cannot swap colours.
+  std::array<uint8_t, kLampCount> Lights(const physics::State& s) const;
+  // Index into Model::buttons of the red, green, blue button.
+  int button_index(int colour) const { return button_[colour]; }
   // The action that holds the current motor targets (end-effector pose of the arm targets).
   Action HoldAction(const physics::State& s) const;
 

@@ -52,6 +52,9 @@ class Policy {
   virtual robot::Action Act(const Observation& obs) = 0;
   // Short name for logs and result files ("lmp", "expert", ...).
   virtual std::string name() const = 0;
+  // A scripted policy that has played its whole script says so; the episode then ends (after the
+  // spec's settle steps). Learned policies never finish on their own.
+  virtual bool done() const { return false; }
 };
 
 // Makes one independent Policy per worker thread (policies keep per-episode memory).

@@ -4,7 +4,8 @@
 #include <cstdio>
 #include <cstring>
 
-#include "apps/common.h"
+#include "core/build_info.h"
+#include "core/json.h"
 #include "core/error.h"
 #include "core/hash.h"
 
@@ -17,18 +18,6 @@ std::string Num(double v) {
   return buf;
 }
 
-std::array<int, 3> LampButtons(const scene::Model& m) {
-  std::array<int, 3> idx{};
-  const char* colors[3] = {"red", "green", "blue"};
-  for (int k = 0; k < 3; ++k) {
-    idx[k] = -1;
-    for (size_t b = 0; b < m.buttons.size(); ++b)
-      if (m.buttons[b].name == colors[k]) idx[k] = static_cast<int>(b);
-    if (idx[k] < 0) Fail(m.scene_file, std::string("recording needs a button named '") + colors[k] + "'");
-  }
-  return idx;
-}
-
 template <size_t N>
 void Append(std::vector<double>* v, const std::array<double, N>& a) {
   v->insert(v->end(), a.begin(), a.end());
@@ -36,13 +25,8 @@ void Append(std::vector<double>* v, const std::array<double, N>& a) {
 
 }  // namespace
 
-std::array<uint8_t, 3> Lights(const scene::Model& model, const physics::State& s) {
-  const std::array<int, 3> b = LampButtons(model);
-  return {s.light_on.at(b[0]), s.light_on.at(b[1]), s.light_on.at(b[2])};
-}
-
 EpisodeRecorder::EpisodeRecorder(const robot::Controller& controller, int64_t keyframe_every)
-    : c_(controller), keyframe_every_(keyframe_every), lamp_button_(LampButtons(controller.model())) {
+    : c_(controller), keyframe_every_(keyframe_every) {
   if (keyframe_every < 1) Fail("EpisodeRecorder", "keyframe_every must be at least 1, got " + std::to_string(keyframe_every));
 }
 
@@ -64,7 +48,8 @@ void EpisodeRecorder::Step(physics::World* world, const robot::Action& action) {
   const robot::Observation obs = c_.Observe(before);
   c_.Step(world, action);  // throws pg::Error on a non-finite action, before changing the world
   Append(&e_.obs_state, obs);
-  for (int b : lamp_button_) e_.lights.push_back(before.light_on[b] ? 1 : 0);
+  const auto lit = c_.Lights(before);
+  e_.lights.insert(e_.lights.end(), lit.begin(), lit.end());
   Append(&e_.actions, action);
   last_ = world->GetState();
   Append(&e_.next_obs_state, c_.Observe(last_));
@@ -182,7 +167,6 @@ ReplayResult ReplayEpisode(const robot::Controller& c, physics::World* world, co
     }
   };
 
-  const std::array<int, 3> lamps = LampButtons(model);
   for (int64_t t = 0; t < n; ++t) {
     if (opt.verify) {
       check_keyframe(t);
@@ -190,7 +174,7 @@ ReplayResult ReplayEpisode(const robot::Controller& c, physics::World* world, co
       check_obs("obs/state", t, c.Observe(before), &e.obs_state[t * robot::kObsDim]);
       for (int k = 0; k < 3; ++k) {
         ++r.checked_values;
-        const uint8_t lit = before.light_on[lamps[k]] ? 1 : 0;
+        const uint8_t lit = c.Lights(before)[k];
         if (lit != e.lights[t * 3 + k])
           mismatch("obs/lights: step " + std::to_string(t) + " column " + std::to_string(k) + ": stored " +
                    std::to_string(e.lights[t * 3 + k]) + ", replayed " + std::to_string(lit));

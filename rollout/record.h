@@ -45,13 +45,9 @@ class EpisodeRecorder {
   int64_t keyframe_every_;
   bool begun_ = false;
   int64_t steps_ = 0;
-  std::array<int, 3> lamp_button_{};  // Model::buttons index of the red, green, blue lamp
   dataset::Episode e_;
   physics::State last_;  // the state after the last recorded action
 };
-
-// The lamp states (red, green, blue: 1 = lit) of a state, in the dataset's column order.
-std::array<uint8_t, 3> Lights(const scene::Model& model, const physics::State& s);
 
 // JSON for the dataset's env_args: environment name, scene file, rates, substeps, model hash,
 // observation and action names and the action bounds.

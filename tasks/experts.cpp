@@ -4,6 +4,7 @@
 
 #include "robot/arm.h"
 #include "core/error.h"
+#include "physics/free_body.h"
 #include "tasks/thresholds.h"
 
 namespace pg::tasks {
@@ -38,18 +39,10 @@ double prim::HalfTurn(double a) {
 }
 
 void PlaceBlock(const scene::Model& m, physics::State* s, const Eigen::Vector3d& pos, const Eigen::Matrix3d& rot) {
-  const int b = m.FindBody("block");
   Eigen::Isometry3d x = Eigen::Isometry3d::Identity();
   x.linear() = rot;
   x.translation() = pos;
-  x = x * m.bodies[b].links[0].inertial_origin;
-  physics::RigidState& r = s->rigid[m.bodies[b].free_index];
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) r.com.basis[i * 3 + j] = x.linear()(i, j);
-    r.com.origin[i] = x.translation()[i];
-  }
-  r.interp = r.com;
-  r.lin_vel = r.ang_vel = r.interp_lin_vel = r.interp_ang_vel = {0, 0, 0};
+  physics::SetFreeBodyPose(m, s, m.FindBody("block"), x);
 }
 
 void SetOpenAmount(const robot::Controller& c, physics::State* s, int which, double fraction) {

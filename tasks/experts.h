@@ -40,6 +40,7 @@ Path GoHome(const robot::Controller& c, double speed);
 class Experts {
  public:
   explicit Experts(const robot::Controller& c) : c_(c) {}
+  const robot::Controller& controller() const { return c_; }
 
   // A settled start state for task t, the robot near its home pose (a narrow distribution).
   physics::State SampleStart(Task t, Rng& rng, physics::World* scratch) const;

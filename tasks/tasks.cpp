@@ -65,7 +65,7 @@ Task FromName(const std::string& name) {
 Snapshot Snap(const robot::Controller& c, const physics::State& s) {
   Snapshot snap;
   snap.obs = c.Observe(s);
-  for (int k = 0; k < 3 && k < static_cast<int>(s.light_on.size()); ++k) snap.lights[k] = s.light_on[k];
+  snap.lights = c.Lights(s);  // by button name, not index
   return snap;
 }
 

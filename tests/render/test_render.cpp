@@ -9,6 +9,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "physics/free_body.h"
 #include "physics/world.h"
 #include "render/camera.h"
 #include "render/renderer.h"
@@ -67,13 +68,10 @@ Blob FindBlock(const Image& img) {
 }
 
 void PlaceBlock(const scene::Model& model, physics::State* s, const Eigen::Vector3d& pos, const Eigen::Matrix3d& rot) {
-  const int fi = model.FreeIndex("block");
-  REQUIRE(fi >= 0);
-  physics::Transform& t = s->rigid[fi].com;
-  for (int r = 0; r < 3; ++r) {
-    t.origin[r] = pos[r];
-    for (int c = 0; c < 3; ++c) t.basis[3 * r + c] = rot(r, c);
-  }
+  Eigen::Isometry3d x = Eigen::Isometry3d::Identity();
+  x.linear() = rot;
+  x.translation() = pos;
+  physics::SetFreeBodyPose(model, s, model.FindBody("block"), x);
 }
 
 Eigen::Vector3d BlockCentre(const scene::Model& model, const physics::State& s) {

@@ -1,0 +1,110 @@
+#include "rollout/episode.h"
+
+#include "core/error.h"
+#include "rollout/agents.h"
+#include "rollout/parallel.h"
+#include "rollout/record.h"
+
+namespace pg::rollout {
+
+EpisodeResult RunEpisode(Env* env, Policy* policy, const EpisodeSpec& spec) {
+  const std::string where = spec.name.empty() ? std::string("episode") : spec.name;
+  if (spec.horizon <= 0) Fail(where, "horizon must be at least 1 control step, got " + std::to_string(spec.horizon));
+  if (spec.settle_steps < 0) Fail(where, "settle_steps must be >= 0");
+  if (spec.task >= tasks::kNumTasks) Fail(where, "task index " + std::to_string(spec.task) + " out of range");
+  if (spec.task >= 0 && !spec.check_goal && !spec.goal.has_obs)
+    Fail(where, "a checked episode needs a goal observation or check_goal");
+  EpisodeResult r;
+  r.name = spec.name;
+  env->Reset(spec.start);
+  const tasks::Snapshot check_start = env->Snap();
+  const tasks::Snapshot check_goal = spec.check_goal ? *spec.check_goal : SnapshotOf(spec.goal.obs);
+  if (spec.perturb_m > 0) {
+    Rng prng(spec.perturb_seed);
+    r.perturb = PerturbEndEffector(env, spec.perturb_m, prng);
+  }
+  if (auto* scripted = dynamic_cast<ScriptedPolicy*>(policy)) scripted->Bind(env);
+  policy->Reset(spec.goal, spec.policy_seed);
+
+  std::unique_ptr<EpisodeRecorder> rec;
+  if (spec.record) {
+    rec = std::make_unique<EpisodeRecorder>(env->controller(), spec.keyframe_every);
+    rec->Begin(*env->world());
+  }
+  std::vector<uint8_t> rgb;
+  int rgb_h = 0, rgb_w = 0;
+  auto step = [&](const robot::Action& a, const Observation* before) {
+    if (rec) {
+      if (before && !before->rgb.empty()) {
+        rgb.insert(rgb.end(), before->rgb.begin(), before->rgb.end());
+        rgb_h = before->rgb_height, rgb_w = before->rgb_width;
+      } else if (env->has_camera()) {
+        const Observation o = env->Observe();
+        rgb.insert(rgb.end(), o.rgb.begin(), o.rgb.end());
+        rgb_h = o.rgb_height, rgb_w = o.rgb_width;
+      }
+      rec->Step(env->world(), a);
+      env->CountStep();
+    } else {
+      env->Step(a);
+    }
+    ++r.steps;
+    if (spec.task >= 0) {
+      const bool ok = tasks::Success(static_cast<tasks::Task>(spec.task), check_start, check_goal, env->Snap());
+      if (ok && r.first_success < 0) r.first_success = r.steps;
+      r.success_end = ok;
+    }
+  };
+  try {
+    for (int64_t t = 0; t < spec.horizon && !policy->done(); ++t) {
+      const Observation obs = env->Observe();
+      const robot::Action a = policy->Act(obs);
+      step(a, &obs);
+      if (spec.stop_on_success && r.first_success >= 0) break;
+      if (spec.terminate && spec.terminate(*env, r.steps)) break;
+    }
+    if (spec.settle_steps > 0) {
+      const robot::Action hold = env->controller().HoldAction(env->state());
+      for (int i = 0; i < spec.settle_steps; ++i) step(hold, nullptr);
+    }
+  } catch (const Error& e) {
+    Fail(where, e.what());
+  }
+  r.success = r.first_success >= 0;
+  r.final_hash = env->state_hash();
+  if (rec) {
+    r.episode = rec->Finish("", "", spec.policy_seed, r.success_end);
+    if (!rgb.empty()) {
+      r.episode.rgb = std::move(rgb);
+      r.episode.rgb_height = rgb_h;
+      r.episode.rgb_width = rgb_w;
+    }
+  }
+  return r;
+}
+
+std::vector<EpisodeResult> RunEpisodes(std::shared_ptr<const scene::Model> model, const PolicyFactory& factory,
+                                       const std::vector<EpisodeSpec>& specs, const RunOptions& opt) {
+  struct Worker {
+    std::unique_ptr<Env> env;
+    std::unique_ptr<Policy> policy;
+  };
+  std::vector<EpisodeResult> out;
+  out.reserve(specs.size());
+  OrderedParallel(
+      static_cast<int64_t>(specs.size()), opt.threads, static_cast<int64_t>(specs.size()),
+      [&] {
+        Worker w;
+        w.env = std::make_unique<Env>(model, opt.camera ? opt.camera() : nullptr);
+        w.policy = factory.Make();
+        return w;
+      },
+      [&](Worker& w, int64_t i, const std::atomic<bool>&) { return RunEpisode(w.env.get(), w.policy.get(), specs[i]); },
+      [&](int64_t i, EpisodeResult&& r) {
+        out.push_back(std::move(r));
+        if (opt.on_result) opt.on_result(i + 1, out.back());
+      });
+  return out;
+}
+
+}  // namespace pg::rollout
