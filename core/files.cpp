@@ -10,7 +10,7 @@
 
 namespace pg {
 
-std::string TempNameFor(const std::string& path) { return path + ".tmp." + std::to_string(::getpid()); }
+std::string TempNameFor(const std::string& path) { return path + ".tmp-" + std::to_string(::getpid()); }
 
 void WriteFileAtomic(const std::string& path, const std::string& bytes) {
   const std::string tmp = TempNameFor(path);

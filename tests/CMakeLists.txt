@@ -29,6 +29,12 @@ target_link_libraries(test_tasks PRIVATE pg_tasks)
 pg_test(test_apps apps/pg_sim_test.cpp apps/common_test.cpp apps/pg_collect_test.cpp)
 target_link_libraries(test_apps PRIVATE pg_apps_common pg_rollout)
 
+pg_test(test_rollout rollout/rollout_test.cpp)
+target_link_libraries(test_rollout PRIVATE pg_rollout)
+
+# Each library links on its own.
+add_subdirectory(link)
+
 # Datasets, recording/replay, coverage.
 add_subdirectory(dataset)
 

@@ -104,4 +104,13 @@ inline std::vector<robot::Action> ContactRichActions(const robot::Controller& c,
   return a;
 }
 
+// Alive and not a zombie (a killed background process may wait for a reaper that never comes).
+inline bool Running(int pid) {
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  if (!std::getline(stat, line)) return false;
+  const size_t close = line.rfind(')');
+  return close != std::string::npos && close + 2 < line.size() && line[close + 2] != 'Z';
+}
+
 }  // namespace pg::test

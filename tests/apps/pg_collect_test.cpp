@@ -49,16 +49,33 @@ TEST_CASE("pg-collect output is bit-identical for every thread count", "[apps][p
   }
 }
 
-TEST_CASE("a pg-collect killed with SIGKILL leaves no file under the final name", "[apps][pg-collect][atomic]") {
+TEST_CASE("a pg-collect killed while writing its output leaves no file under the final name", "[apps][pg-collect][atomic]") {
   test::TempDir dir;
   const fs::path out = dir.path / "play.h5";
-  const std::string cmd = Collect("play --minutes 30 --threads 1 --out " + out.string()) + " > /dev/null 2>&1 & echo $!";
+  // The writer opens its temporary only after collecting: poll for it and kill while it grows.
+  const std::string cmd =
+      Collect("play --minutes 6 --slot-minutes 1 --threads 2 --out " + out.string()) + " > /dev/null 2>&1 & echo $!";
   const auto r = test::Run(cmd);
   const int pid = std::stoi(r.out);
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
-  REQUIRE(::kill(pid, SIGKILL) == 0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const fs::path tmp = out.string() + ".tmp-" + std::to_string(pid);
+  bool killed_mid_write = false;
+  for (int i = 0; i < 60000 && test::Running(pid); ++i) {
+    std::error_code ec;
+    if (fs::exists(tmp, ec) && fs::file_size(tmp, ec) > 0) {
+      killed_mid_write = ::kill(pid, SIGKILL) == 0;
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  for (int i = 0; i < 500 && test::Running(pid); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  REQUIRE(killed_mid_write);  // the kill landed while the temporary was being written
   CHECK_FALSE(fs::exists(out));
+  CHECK(fs::exists(tmp));     // SIGKILL cannot clean up; the temporary has its own name
+  // A rerun to the same name completes and is readable.
+  const auto again = test::Run(Collect("play --minutes 0.2 --slot-minutes 0.2 --threads 1 --out " + out.string()));
+  INFO(again.err);
+  REQUIRE(again.exit_code == 0);
+  CHECK(dataset::DatasetReader(out.string()).total() == 360);
 }
 
 TEST_CASE("a fresh expert set: every demo passes its checker and replays bit-exact", "[apps][pg-collect][experts]") {

@@ -75,15 +75,6 @@ void Replace(hid_t file, const std::string& obj, std::vector<hsize_t> dims, hid_
   test::ReplaceH5(file, obj, std::move(dims), type);
 }
 
-// Alive and not a zombie (a killed background process may wait for a reaper that never comes).
-bool Running(int pid) {
-  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
-  std::string line;
-  if (!std::getline(stat, line)) return false;
-  const size_t close = line.rfind(')');
-  return close != std::string::npos && close + 2 < line.size() && line[close + 2] != 'Z';
-}
-
 std::vector<uint8_t> Frame(const dataset::Episode& e, int64_t t) {
   const size_t b = static_cast<size_t>(e.rgb_height) * e.rgb_width * 3;
   return std::vector<uint8_t>(e.rgb.begin() + t * b, e.rgb.begin() + (t + 1) * b);
@@ -333,25 +324,39 @@ TEST_CASE("pg-render: bad input exits 2 with one line naming file and dataset, a
   }
 }
 
-TEST_CASE("a pg-render killed mid-run leaves the input intact and no partial output", "[render-data][pg-render][atomic]") {
+TEST_CASE("a pg-render killed mid-write leaves the input intact and no partial output", "[render-data][pg-render][atomic]") {
   test::TempDir dir;
   const std::string in = CopyOf(BasePlay(), dir.path / "in.h5");
   const std::string before = Bytes(in);
   const std::string out = (dir.path / "out.h5").string();
   for (const std::string& target : {std::string(""), " --out " + out}) {
-    const std::string cmd = RenderCmd(in + " --size 64 --threads 1" + target) + " > /dev/null 2>&1 & echo $!";
+    const std::string final_name = target.empty() ? in : out;
+    const std::string cmd = RenderCmd(in + " --size 128 --threads 1" + target) + " > /dev/null 2>&1 & echo $!";
     const auto r = test::Run(cmd);
     const int pid = std::stoi(r.out);
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));
-    ::kill(pid, SIGKILL);
-    for (int i = 0; i < 100 && Running(pid); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    // The input is either untouched or (if pg-render finished first) a complete rendered file.
-    const std::string now = Bytes(in);
-    if (now != before) CHECK(dataset::DatasetReader(in).HasRgb("demo_0"));
-    if (fs::exists(out)) CHECK(dataset::DatasetReader(out).HasRgb("demo_1"));
-    std::vector<fs::path> tmp;  // what a SIGKILL may leave: a temporary under its own name
-    for (const auto& f : fs::directory_iterator(dir.path))
-      if (f.path().filename().string().find(".tmp-") != std::string::npos) tmp.push_back(f.path());
-    for (const auto& f : tmp) fs::remove(f);
+    const fs::path tmp = final_name + ".tmp-" + std::to_string(pid);
+    // Kill once the temporary holds more than the empty file the writer starts with: an episode
+    // with its images is being (or has been) written, the rename has not happened.
+    std::error_code ec;
+    uintmax_t first_size = 0;
+    bool killed_mid_write = false;
+    for (int i = 0; i < 60000 && test::Running(pid); ++i) {
+      if (fs::exists(tmp, ec)) {
+        const uintmax_t size = fs::file_size(tmp, ec);
+        if (first_size == 0) first_size = size;
+        if (size > first_size) {
+          killed_mid_write = ::kill(pid, SIGKILL) == 0;
+          break;
+        }
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    for (int i = 0; i < 500 && test::Running(pid); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    INFO("target: " << (target.empty() ? "in place" : target));
+    REQUIRE(killed_mid_write);
+    CHECK(Bytes(in) == before);  // the input is untouched
+    if (!target.empty()) CHECK_FALSE(fs::exists(out));
+    CHECK(fs::exists(tmp));
+    fs::remove(tmp);
   }
 }

@@ -132,34 +132,4 @@ TEST_CASE("opposite tasks never both pass", "[tasks]") {
   }
 }
 
-TEST_CASE("every expert solves its task and its demo fails the opposite task", "[tasks][experts]") {
-  robot::Controller c(test::ShippedModel());
-  Experts ex(c);
-  physics::World w(c.model_ptr()), scratch(c.model_ptr());
-  const std::map<Task, Task> opposite = {
-      {Task::kOpenSliding, Task::kCloseSliding}, {Task::kCloseSliding, Task::kOpenSliding},
-      {Task::kOpenDrawer, Task::kCloseDrawer},   {Task::kCloseDrawer, Task::kOpenDrawer},
-      {Task::kRotateLeft, Task::kRotateRight},   {Task::kRotateRight, Task::kRotateLeft},
-      {Task::kSweepLeft, Task::kSweepRight},     {Task::kSweepRight, Task::kSweepLeft},
-      {Task::kPutIntoShelf, Task::kPullOutOfShelf}, {Task::kPullOutOfShelf, Task::kPutIntoShelf}};
-  for (Task t : AllTasks()) {
-    int ok = 0;
-    for (int i = 0; i < 3; ++i) {
-      Rng rng(100 + i);
-      const physics::State s0 = ex.SampleStart(t, rng, &scratch);
-      const Snapshot a = Snap(c, s0);
-      Snapshot goal;
-      const auto actions = robot::Interpolate(c.HoldAction(s0), ex.Plan(t, a, rng, &goal), c.model().control_hz);
-      w.SetState(s0);
-      for (const auto& act : actions) c.Step(&w, act);
-      const Snapshot z = Snap(c, w.GetState());
-      ok += Success(t, a, goal, z);
-      // The paper's protocol: the demo's final state is the goal.
-      if (Success(t, a, goal, z)) CHECK(Success(t, a, z, z));
-      auto it = opposite.find(t);
-      if (it != opposite.end()) CHECK_FALSE(Success(it->second, a, z, z));
-    }
-    INFO(Name(t));
-    CHECK(ok >= 2);
-  }
-}
+// The experts are tested under the collector's exact protocol in tests/rollout/rollout_test.cpp.
