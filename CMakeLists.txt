@@ -43,6 +43,7 @@ add_subdirectory(tasks)     # the 18 tasks, samplers, experts, play operator
 add_subdirectory(dataset)   # HDF5 episode datasets and coverage (no Bullet)
 add_subdirectory(rollout)   # Env, Policy, episodes in parallel, recording and replay
 add_subdirectory(render)    # OSMesa renderer, camera, PNG / MP4
+add_subdirectory(eval)      # evaluation protocol, tables, robustness sweeps
 add_subdirectory(apps)      # the command-line programs
 
 if(PG_BUILD_TESTS)

@@ -1,0 +1,394 @@
+// pg-eval and pg-robustness: the paper's evaluation of trained models on the 18 tasks (held-out
+// expert demos), optionally under end-effector perturbation; tables, plots, per-rollout records,
+// videos; shards and merging. One source, two programs (PG_ROBUSTNESS selects the defaults).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <CLI/CLI.hpp>
+
+#include "apps/cli.h"
+#include "apps/common.h"
+#include "core/error.h"
+#include "core/hash.h"
+#include "eval/evaluate.h"
+#include "render/env_camera.h"
+#include "render/video.h"
+#include "rollout/agents.h"
+#include "rollout/seeds.h"
+
+#ifdef PG_WITH_LEARNING
+#include "learning/policies.h"
+#endif
+
+namespace fs = std::filesystem;
+
+namespace pg {
+namespace {
+
+#ifdef PG_ROBUSTNESS
+constexpr const char* kApp = "pg-robustness";
+#else
+constexpr const char* kApp = "pg-eval";
+#endif
+
+struct Options {
+  std::vector<std::string> models;
+  std::string tasks, split = "test", out, scene = scene::DefaultScenePath();
+  std::vector<std::string> merge;
+  std::string shard;
+  std::vector<double> levels;
+  double max_perturb = -1, step = 0.05;
+  int video = 0, video_size = 128;
+  int64_t job = -1;
+  eval::EvalOptions eval;
+};
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) Fail(path, "cannot read");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string Num(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.17g", v);
+  return b;
+}
+
+// models.json: what each evaluated model is (merging needs it without loading the models).
+std::string ModelsJson(const std::vector<eval::ModelInfo>& ms) {
+  std::string s = "[";
+  for (size_t i = 0; i < ms.size(); ++i) {
+    const auto& m = ms[i];
+    s += std::string(i ? ",\n " : "\n ") + "{\"dir\": " + JsonString(m.dir) + ", \"method\": " + JsonString(m.method) +
+         ", \"label\": " + JsonString(m.label) + ", \"labels\": " + JsonString(m.labels) + ", \"input\": " +
+         JsonString(m.input) + ", \"image_size\": " + std::to_string(m.image_size) + ", \"train_seed\": " +
+         std::to_string(m.train_seed) + "}";
+  }
+  return s + "\n]\n";
+}
+
+// Reads what ModelsJson wrote (one object per line, fixed key order).
+std::vector<eval::ModelInfo> ParseModelsJson(const std::string& text, const std::string& where) {
+  std::vector<eval::ModelInfo> out;
+  std::istringstream in(text);
+  std::string line;
+  auto field = [&](const std::string& l, const std::string& key) -> std::string {
+    const std::string k = "\"" + key + "\": ";
+    const size_t p = l.find(k);
+    if (p == std::string::npos) Fail(where, "missing " + key);
+    size_t a = p + k.size();
+    if (l[a] == '"') {
+      const size_t e = l.find('"', a + 1);
+      return l.substr(a + 1, e - a - 1);
+    }
+    const size_t e = l.find_first_of(",}", a);
+    return l.substr(a, e - a);
+  };
+  while (std::getline(in, line)) {
+    if (line.find("\"dir\"") == std::string::npos) continue;
+    eval::ModelInfo m;
+    m.dir = field(line, "dir");
+    m.method = field(line, "method");
+    m.label = field(line, "label");
+    m.labels = field(line, "labels");
+    m.input = field(line, "input");
+    m.image_size = std::stoi(field(line, "image_size"));
+    m.train_seed = std::stoull(field(line, "train_seed"));
+    out.push_back(m);
+  }
+  if (out.empty()) Fail(where, "no models");
+  return out;
+}
+
+std::string ConfigJson(const Options& o, const std::vector<eval::ModelInfo>& ms) {
+  std::string s = "{\"command\": " + JsonString(kApp) + ", \"tasks\": " + JsonString(o.tasks) + ", \"split\": " +
+                  JsonString(o.split) + ", \"seed\": " + std::to_string(o.eval.seed) + ", \"horizon\": " +
+                  std::to_string(o.eval.horizon) + ", \"levels\": [";
+  for (size_t i = 0; i < o.eval.levels.size(); ++i) s += (i ? ", " : "") + Num(o.eval.levels[i]);
+  s += "], \"models\": [";
+  for (size_t i = 0; i < ms.size(); ++i) s += (i ? ", " : "") + JsonString(ms[i].dir);
+  s += "], \"shard\": " + JsonString(std::to_string(o.eval.shard) + "/" + std::to_string(o.eval.shards)) +
+       ", \"threads\": " + std::to_string(o.eval.threads) + ", \"git\": " + JsonString(GitHash()) + "}";
+  return s;
+}
+
+void WriteReports(const std::string& out, const std::vector<eval::RolloutRecord>& records,
+                  const std::vector<eval::ModelInfo>& ms, const std::string& config, bool robustness) {
+  const auto summary = eval::Summarize(records, ms);
+  const std::string title = robustness ? "Robustness to end-effector perturbation" : "18-task evaluation";
+  const std::string md = eval::ReportMarkdown(summary, title);
+  WriteFileAtomic(out + "/results.md", md);
+  WriteFileAtomic(out + "/summary.csv", eval::SummaryCsv(summary));
+  WriteFileAtomic(out + "/results.json", eval::ReportJson(summary, records, config));
+  std::set<double> levels;
+  for (const auto& r : records) levels.insert(r.perturb_m);
+  if (levels.size() > 1) {
+    const auto a = eval::PlotRobustness(summary), b = eval::PlotRobustnessPerTask(summary);
+    WriteFileAtomic(out + "/robustness.png", std::string(a.begin(), a.end()));
+    WriteFileAtomic(out + "/robustness_per_task.png", std::string(b.begin(), b.end()));
+  }
+  std::fputs(md.c_str(), stdout);
+}
+
+// A policy wrapper that keeps the images it was shown (for videos).
+class Capturing : public rollout::Policy {
+ public:
+  explicit Capturing(rollout::Policy* inner) : inner_(inner) {}
+  void Reset(const rollout::Goal& g, uint64_t seed) override { inner_->Reset(g, seed); }
+  robot::Action Act(const rollout::Observation& o) override {
+    render::Image img;
+    img.width = o.rgb_width;
+    img.height = o.rgb_height;
+    img.rgb = o.rgb;
+    frames.push_back(std::move(img));
+    return inner_->Act(o);
+  }
+  std::string name() const override { return inner_->name(); }
+  bool done() const override { return inner_->done(); }
+  std::vector<render::Image> frames;
+
+ private:
+  rollout::Policy* inner_;
+};
+
+// Side by side: the live view, then the goal.
+render::Image Beside(const render::Image& a, const render::Image& b) {
+  render::Image o;
+  o.height = a.height;
+  o.width = a.width + b.width;
+  o.rgb.resize(static_cast<size_t>(o.height) * o.width * 3);
+  for (int r = 0; r < o.height; ++r) {
+    std::copy(a.at(r, 0), a.at(r, 0) + a.width * 3, o.at(r, 0));
+    std::copy(b.at(r, 0), b.at(r, 0) + b.width * 3, o.at(r, a.width));
+  }
+  return o;
+}
+
+// The first `k` rollouts per task of every model (at the first level) again, with a camera:
+// an MP4 each (live view | goal) and a contact sheet per model. The re-run must reproduce the
+// recorded final hash.
+int Videos(const Options& o, const std::shared_ptr<const scene::Model>& model, const std::vector<eval::LoadedModel>& ms,
+           const std::vector<eval::TaskInstance>& instances, const std::vector<eval::RolloutRecord>& records) {
+  fs::create_directories(o.out + "/videos");
+  rollout::Env env(model, std::make_unique<render::EnvCamera>(model, o.video_size));
+  render::EnvCamera goal_cam(model, o.video_size);
+  int mismatches = 0;
+  for (size_t mi = 0; mi < ms.size(); ++mi) {
+    std::vector<std::vector<render::Image>> sheet;  // per task: 5 frames
+    std::map<tasks::Task, int> per_task;
+    for (size_t ii = 0; ii < instances.size(); ++ii) {
+      const auto& inst = instances[ii];
+      if (per_task[inst.task]++ >= o.video) continue;
+      const rollout::EpisodeSpec spec = eval::MakeSpec(inst, ms[mi].info, o.eval.levels[0], o.eval);
+      std::unique_ptr<rollout::Policy> owned =
+          ms[mi].factory ? ms[mi].factory->Make() : std::make_unique<rollout::ReplayPolicy>(inst.demo_actions);
+      Capturing cap(owned.get());
+      const rollout::EpisodeResult r = rollout::RunEpisode(&env, &cap, spec);
+      const int64_t job = static_cast<int64_t>(mi * instances.size() + ii);  // level 0
+      for (const auto& rec : records)
+        if (rec.job == job && rec.final_hash != r.final_hash) {
+          std::fprintf(stderr, "%s: error: rollout %lld re-ran to another final state (%s vs %s)\n", kApp,
+                       static_cast<long long>(job), HexDigest(r.final_hash).c_str(), HexDigest(rec.final_hash).c_str());
+          ++mismatches;
+        }
+      rollout::Observation g = inst.goal_obs;
+      goal_cam.Render(inst.final, &g);
+      render::Image goal;
+      goal.width = g.rgb_width, goal.height = g.rgb_height, goal.rgb = g.rgb;
+      const std::string name = o.out + "/videos/" + ms[mi].info.method + "_" + std::to_string(mi) + "_" +
+                               tasks::Name(inst.task) + "_" + inst.demo + (r.success ? "_ok" : "_fail") + ".mp4";
+      render::VideoWriter vw(name, 2 * o.video_size, o.video_size, 30);
+      for (const auto& f : cap.frames) vw.Write(Beside(f, goal));
+      vw.Close();
+      if (per_task[inst.task] == 1 && !cap.frames.empty()) {
+        std::vector<render::Image> row;
+        for (int k = 0; k < 4; ++k) row.push_back(cap.frames[cap.frames.size() * k / 4]);
+        row.push_back(cap.frames.back());
+        row.push_back(goal);
+        sheet.push_back(row);
+      }
+    }
+    // Contact sheet: one row per task: 0, 25, 50, 75 %, last frame, goal.
+    if (!sheet.empty()) {
+      render::Image s;
+      s.width = 6 * o.video_size;
+      s.height = static_cast<int>(sheet.size()) * o.video_size;
+      s.rgb.assign(static_cast<size_t>(s.width) * s.height * 3, 255);
+      for (size_t rr = 0; rr < sheet.size(); ++rr)
+        for (size_t c = 0; c < sheet[rr].size(); ++c)
+          for (int y = 0; y < o.video_size; ++y)
+            std::copy(sheet[rr][c].at(y, 0), sheet[rr][c].at(y, 0) + o.video_size * 3,
+                      s.at(static_cast<int>(rr) * o.video_size + y, static_cast<int>(c) * o.video_size));
+      render::WritePng(o.out + "/videos/sheet_" + ms[mi].info.method + "_" + std::to_string(mi) + ".png", s);
+    }
+  }
+  return mismatches ? 1 : 0;
+}
+
+int EvalMain(int argc, char** argv) {
+  Options o;
+#ifdef PG_ROBUSTNESS
+  const bool robustness = true;
+  CLI::App app{"pg-robustness: the paper's robustness sweep (Fig. 4b). Before each rollout the end effector is moved\n"
+               "from the demo's start by the level (m) in a seeded random direction — the same for every model —\n"
+               "then the model runs closed loop. Writes results.md / summary.csv / results.json / records.csv and\n"
+               "robustness.png (mean success against perturbation) and robustness_per_task.png."};
+  o.max_perturb = 0.4;
+#else
+  const bool robustness = false;
+  CLI::App app{"pg-eval: the paper's 18-task evaluation. Each held-out expert demo of --split is one task instance:\n"
+               "reset to its stored start, give its final state as the goal (or the task to BC models), run closed\n"
+               "loop at 30 Hz for --horizon steps; success = the task's checker at any step. Writes results.md (the\n"
+               "paper's table, per-task table, LMP differences), summary.csv, results.json, records.csv (one line\n"
+               "per rollout) and config.json to --out. Results are identical for every --threads."};
+#endif
+  app.add_option("--models", o.models, "Model directories (pg-train --out) or builtin:replay, builtin:random");
+  app.add_option("--tasks", o.tasks, "Expert set whose held-out demos are the task instances (pg-collect expert)");
+  app.add_option("--split", o.split, "Split of the expert set: test (report) or val (tune)")->capture_default_str();
+  app.add_option("--out", o.out, "Output directory")->required();
+  app.add_option("--threads", o.eval.threads, "Worker threads (results do not depend on it)")->capture_default_str()
+      ->check(CLI::Range(1, 256));
+  app.add_option("--seed", o.eval.seed, "Evaluation seed (perturbations, stochastic policies)")->capture_default_str();
+  app.add_option("--horizon", o.eval.horizon, "Control steps per rollout (30 Hz)")->capture_default_str()
+      ->check(CLI::Range(int64_t{1}, int64_t{100000}));
+  app.add_option("--levels", o.levels, "Perturbation levels in m (default: 0 for pg-eval; 0 to --max-perturb in "
+                 "steps of --step for pg-robustness)");
+  app.add_option("--max-perturb", o.max_perturb, "Largest perturbation level (m)")->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--step", o.step, "Level spacing with --max-perturb (m)")->capture_default_str()->check(CLI::Range(0.001, 1.0));
+  app.add_option("--shard", o.shard, "K/N: run only jobs with index % N == K and write their records (merge with "
+                 "--merge)");
+  app.add_option("--merge", o.merge, "Combine the records of shard directories into one result (no rollouts run)");
+  app.add_option("--video", o.video, "Record the first K rollouts per task and model as MP4 (live view | goal) plus "
+                 "a contact sheet per model, in OUT/videos")->capture_default_str()->check(CLI::Range(0, 1000));
+  app.add_option("--video-size", o.video_size, "Video image size")->capture_default_str()->check(CLI::Range(16, 1024));
+  app.add_option("--job", o.job, "Re-run one rollout (its job index in records.csv) and print its record");
+  app.add_option("--scene", o.scene, "Scene file")->capture_default_str();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return apps::ParseExit(app, e, kApp);
+  }
+  if (!o.levels.empty()) {
+    o.eval.levels = o.levels;
+  } else if (robustness || o.max_perturb > 0) {
+    o.eval.levels.clear();
+    const int n = static_cast<int>(std::floor(o.max_perturb / o.step + 1e-9));
+    for (int i = 0; i <= n; ++i) o.eval.levels.push_back(std::round(i * o.step * 1e6) / 1e6);
+  }
+  for (double l : o.eval.levels)
+    if (!std::isfinite(l) || l < 0 || l > 1) Fail("--levels", "each level must be a finite distance in [0, 1] m");
+  if (!o.shard.empty()) {
+    const size_t slash = o.shard.find('/');
+    try {
+      if (slash == std::string::npos) throw std::invalid_argument("");
+      o.eval.shard = std::stoi(o.shard.substr(0, slash));
+      o.eval.shards = std::stoi(o.shard.substr(slash + 1));
+    } catch (const std::exception&) {
+      Fail("--shard", "expected K/N, got '" + o.shard + "'");
+    }
+    if (o.eval.shards < 1 || o.eval.shard < 0 || o.eval.shard >= o.eval.shards)
+      Fail("--shard", "expected K/N with 0 <= K < N, got '" + o.shard + "'");
+  }
+  fs::create_directories(o.out);
+
+  if (!o.merge.empty()) {
+    // Records of every part, checked to be parts of one evaluation, in job order.
+    std::vector<eval::RolloutRecord> all;
+    std::vector<eval::ModelInfo> ms;
+    std::string models_json;
+    for (const auto& dir : o.merge) {
+      const std::string mj = ReadText(dir + "/models.json");
+      if (models_json.empty()) models_json = mj, ms = ParseModelsJson(mj, dir + "/models.json");
+      else if (mj != models_json) Fail(dir + "/models.json", "a part of another evaluation (other models)");
+      auto part = eval::ParseRecordsCsv(ReadText(dir + "/records.csv"), dir + "/records.csv");
+      all.insert(all.end(), part.begin(), part.end());
+    }
+    std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.job < b.job; });
+    for (size_t i = 0; i < all.size(); ++i)
+      if (static_cast<int64_t>(i) != all[i].job)
+        Fail("--merge", "the parts do not cover the jobs exactly (job " + std::to_string(i) + " is " +
+                            (i < all.size() && all[i].job > static_cast<int64_t>(i) ? "missing" : "duplicated") + ")");
+    const std::string config = ReadText(o.merge[0] + "/config.json");
+    WriteFileAtomic(o.out + "/models.json", models_json);
+    WriteFileAtomic(o.out + "/records.csv", eval::RecordsCsv(all));
+    WriteFileAtomic(o.out + "/config.json", config);
+    WriteReports(o.out, all, ms, config, robustness);
+    return 0;
+  }
+
+  if (o.models.empty()) Fail("--models", "at least one model directory (or builtin:replay / builtin:random) is needed");
+  if (o.tasks.empty()) Fail("--tasks", "the expert set to evaluate on is needed");
+  auto model = scene::LoadModel(o.scene);
+  robot::Controller ctrl(model);
+#ifdef PG_WITH_LEARNING
+  learning::RegisterWithEval();
+#endif
+  std::vector<eval::LoadedModel> ms;
+  std::vector<eval::ModelInfo> infos;
+  for (const auto& d : o.models) {
+    ms.push_back(eval::LoadModel(d));
+    infos.push_back(ms.back().info);
+  }
+  std::vector<eval::TaskInstance> instances = eval::LoadInstances(o.tasks, o.split, ctrl);
+  // Pixel models: goal images of the demos' final states.
+  int image = 0;
+  for (const auto& m : infos)
+    if (m.input == "rgb") image = std::max(image, m.image_size);
+  if (image > 0) {
+    render::EnvCamera cam(model, image);
+    for (auto& inst : instances) cam.Render(inst.final, &inst.goal_obs);
+  }
+  const eval::CameraFactory camera = [model](int size) { return std::make_unique<render::EnvCamera>(model, size); };
+  const std::string config = ConfigJson(o, infos);
+
+  if (o.job >= 0) {
+    const auto jobs = eval::MakeJobs(o.eval.levels.size(), ms.size(), instances.size());
+    if (o.job >= static_cast<int64_t>(jobs.size()))
+      Fail("--job", "there are " + std::to_string(jobs.size()) + " jobs (0.." + std::to_string(jobs.size() - 1) + ")");
+    eval::EvalOptions one = o.eval;
+    one.shards = static_cast<int>(jobs.size());
+    one.shard = static_cast<int>(o.job);
+    one.threads = 1;
+    const auto recs = eval::RunEvaluation(model, ms, instances, one, nullptr, camera);
+    std::fputs(eval::RecordsCsv(recs).c_str(), stdout);
+    return 0;
+  }
+
+  const int64_t total_jobs = static_cast<int64_t>(o.eval.levels.size() * ms.size() * instances.size());
+  apps::Progress progress(kApp, (total_jobs + o.eval.shards - 1 - o.eval.shard) / o.eval.shards, "rollouts");
+  const auto records = eval::RunEvaluation(model, ms, instances, o.eval,
+                                           [&](int64_t done, int64_t) { progress.Update(done); }, camera);
+  progress.Finish();
+  WriteFileAtomic(o.out + "/models.json", ModelsJson(infos));
+  WriteFileAtomic(o.out + "/records.csv", eval::RecordsCsv(records));
+  WriteFileAtomic(o.out + "/config.json", config + "\n");
+  if (o.eval.shards > 1) {
+    std::printf("%s: wrote %lld of %lld rollouts (shard %d/%d) to %s; combine the parts with --merge\n", kApp,
+                static_cast<long long>(records.size()), static_cast<long long>(total_jobs), o.eval.shard, o.eval.shards,
+                o.out.c_str());
+    return 0;
+  }
+  WriteReports(o.out, records, infos, config, robustness);
+  if (o.video > 0) return Videos(o, model, ms, instances, records);
+  return 0;
+}
+
+}  // namespace
+}  // namespace pg
+
+int main(int argc, char** argv) {
+#ifdef PG_ROBUSTNESS
+  return pg::apps::Main("pg-robustness", pg::EvalMain, argc, argv);
+#else
+  return pg::apps::Main("pg-eval", pg::EvalMain, argc, argv);
+#endif
+}

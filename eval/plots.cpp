@@ -1,0 +1,128 @@
+// Robustness plots with OpenCV drawing: success against end-effector perturbation.
+#include <algorithm>
+#include <cstdio>
+#include <set>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "core/error.h"
+#include "eval/evaluate.h"
+
+namespace pg::eval {
+namespace {
+
+const cv::Scalar kColours[] = {{200, 90, 30}, {160, 60, 150}, {40, 160, 230}, {60, 160, 60}, {60, 60, 200}, {120, 120, 120}};
+
+struct Series {
+  std::string label;
+  std::vector<std::pair<double, double>> xy;  // perturbation m, success 0..1
+};
+
+// One panel: axes 0..max_x m and 0..100 %, ticks, lines with markers.
+void Panel(cv::Mat& img, cv::Rect r, const std::vector<Series>& series, double max_x, const std::string& title,
+           double font, bool axis_labels) {
+  const int l = r.x + static_cast<int>(60 * font), b = r.y + r.height - static_cast<int>(40 * font);
+  const int w = r.x + r.width - 12 - l, h = b - (r.y + static_cast<int>(34 * font));
+  auto X = [&](double x) { return l + static_cast<int>(w * x / max_x); };
+  auto Y = [&](double y) { return b - static_cast<int>(h * y); };
+  cv::putText(img, title, {l, r.y + static_cast<int>(20 * font)}, cv::FONT_HERSHEY_SIMPLEX, 0.55 * font, {0, 0, 0}, 1, cv::LINE_AA);
+  for (int i = 0; i <= 4; ++i) {
+    const int y = Y(i / 4.0);
+    cv::line(img, {l, y}, {l + w, y}, {225, 225, 225}, 1);
+    char buf[16];
+    std::snprintf(buf, sizeof buf, "%d", i * 25);
+    cv::putText(img, buf, {l - static_cast<int>(34 * font), y + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.4 * font, {60, 60, 60}, 1, cv::LINE_AA);
+  }
+  for (int i = 0; i <= 4; ++i) {
+    const double x = max_x * i / 4;
+    char buf[16];
+    std::snprintf(buf, sizeof buf, "%.2g", x);
+    cv::putText(img, buf, {X(x) - 10, b + static_cast<int>(16 * font)}, cv::FONT_HERSHEY_SIMPLEX, 0.4 * font, {60, 60, 60}, 1, cv::LINE_AA);
+  }
+  cv::rectangle(img, {l, Y(1)}, {l + w, b}, {0, 0, 0}, 1);
+  if (axis_labels) {
+    cv::putText(img, "perturbation (m)", {l + w / 2 - 60, b + static_cast<int>(34 * font)}, cv::FONT_HERSHEY_SIMPLEX,
+                0.5 * font, {0, 0, 0}, 1, cv::LINE_AA);
+  }
+  for (size_t k = 0; k < series.size(); ++k) {
+    const cv::Scalar c = kColours[k % 6];
+    for (size_t i = 0; i < series[k].xy.size(); ++i) {
+      const cv::Point p(X(series[k].xy[i].first), Y(series[k].xy[i].second));
+      cv::circle(img, p, 3, c, cv::FILLED, cv::LINE_AA);
+      if (i > 0)
+        cv::line(img, {X(series[k].xy[i - 1].first), Y(series[k].xy[i - 1].second)}, p, c, 2, cv::LINE_AA);
+    }
+  }
+}
+
+std::vector<Series> MethodSeries(const std::vector<MethodSummary>& ss, const std::string& task, double* max_x) {
+  std::vector<Series> out;
+  *max_x = 0;
+  for (const auto& s : ss) {
+    auto it = std::find_if(out.begin(), out.end(), [&](const Series& x) { return x.label == s.label; });
+    if (it == out.end()) {
+      out.push_back({s.label, {}});
+      it = out.end() - 1;
+    }
+    double v = s.mean;
+    if (!task.empty()) {
+      auto t = s.per_task.find(task);
+      if (t == s.per_task.end()) continue;
+      v = t->second;
+    }
+    it->xy.push_back({s.perturb_m, v});
+    *max_x = std::max(*max_x, s.perturb_m);
+  }
+  for (auto& s : out) std::sort(s.xy.begin(), s.xy.end());
+  if (*max_x <= 0) *max_x = 0.4;
+  return out;
+}
+
+std::vector<uint8_t> Encode(const cv::Mat& img) {
+  std::vector<uint8_t> png;
+  if (!cv::imencode(".png", img, png)) Fail("plot", "PNG encoding failed");
+  return png;
+}
+
+void Legend(cv::Mat& img, const std::vector<Series>& series, int x, int y) {
+  for (size_t k = 0; k < series.size(); ++k) {
+    const int yy = y + static_cast<int>(k) * 20;
+    cv::line(img, {x, yy}, {x + 24, yy}, kColours[k % 6], 2, cv::LINE_AA);
+    cv::putText(img, series[k].label, {x + 30, yy + 5}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
+  }
+}
+
+}  // namespace
+
+std::vector<uint8_t> PlotRobustness(const std::vector<MethodSummary>& ss) {
+  cv::Mat img(480, 780, CV_8UC3, cv::Scalar(255, 255, 255));
+  double max_x;
+  const auto series = MethodSeries(ss, "", &max_x);
+  Panel(img, {0, 0, 540, 480}, series, max_x, "success % (mean of 18 tasks) against perturbation", 1.0, true);
+  Legend(img, series, 550, 60);
+  return Encode(img);
+}
+
+std::vector<uint8_t> PlotRobustnessPerTask(const std::vector<MethodSummary>& ss) {
+  const int cols = 6, rows = 3, pw = 260, ph = 200;
+  cv::Mat img(rows * ph + 40, cols * pw, CV_8UC3, cv::Scalar(255, 255, 255));
+  int k = 0;
+  std::vector<Series> any;
+  for (tasks::Task t : tasks::AllTasks()) {
+    double max_x;
+    const auto series = MethodSeries(ss, tasks::Name(t), &max_x);
+    if (any.empty()) any = series;
+    Panel(img, {(k % cols) * pw, (k / cols) * ph, pw, ph}, series, max_x, tasks::Name(t), 0.8, false);
+    ++k;
+  }
+  for (size_t i = 0; i < any.size(); ++i) {
+    const int x = 20 + static_cast<int>(i) * 220, y = rows * ph + 22;
+    cv::line(img, {x, y}, {x + 24, y}, kColours[i % 6], 2, cv::LINE_AA);
+    cv::putText(img, any[i].label, {x + 30, y + 5}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
+  }
+  return Encode(img);
+}
+
+}  // namespace pg::eval

@@ -1,0 +1,144 @@
+// pg-eval / pg-robustness as processes: the protocol on ground truth, thread-count invariance,
+// shards merged = one run, one rollout re-run from its job, bad input.
+#include <catch2/catch.hpp>
+
+#include <sstream>
+
+#include "core/error.h"
+#include "test_util.h"
+
+using namespace pg;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string Eval(const std::string& args) { return std::string(PG_EVAL_EXE) + " " + args; }
+
+// One test demo per task (the instances), collected once.
+const std::string& Experts() {
+  static test::TempDir dir;
+  static const std::string path = [] {
+    const std::string p = (dir.path / "expert.h5").string();
+    const auto r = test::Run(std::string(PG_COLLECT_EXE) + " expert --demos 0 --val 0 --test 1 --seed 4 --threads 2 --out " + p);
+    if (r.exit_code != 0) throw Error("pg-collect failed: " + r.err);
+    return p;
+  }();
+  return path;
+}
+
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("pg-eval: the demo's own actions replayed from its stored start pass every checker", "[eval][protocol]") {
+  test::TempDir dir;
+  const auto r = test::Run(Eval("--models builtin:replay --tasks " + Experts() + " --threads 2 --out " + dir.path.string()));
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const auto recs = Lines(test::ReadBytes((dir.path / "records.csv").string()));
+  REQUIRE(recs.size() == 1 + 18);
+  for (size_t i = 1; i < recs.size(); ++i) {
+    INFO(recs[i]);
+    CHECK(recs[i].find(",1,1,") != std::string::npos);  // success, success at the end
+  }
+  CHECK(r.out.find("| Demo replay | labeled | state | **100.0** |") != std::string::npos);
+  for (const char* f : {"results.md", "summary.csv", "results.json", "config.json", "models.json"})
+    CHECK(fs::exists(dir.path / f));
+}
+
+TEST_CASE("pg-eval: identical records for every thread count; shards merged equal one run; a job re-runs exactly",
+          "[eval][determinism]") {
+  test::TempDir dir;
+  const std::string common = "--models builtin:random builtin:replay --tasks " + Experts() + " --horizon 40 --levels 0 0.1";
+  const fs::path a = dir.path / "a", b = dir.path / "b", s0 = dir.path / "s0", s1 = dir.path / "s1", m = dir.path / "m";
+  for (const auto& [out, extra] : std::vector<std::pair<fs::path, std::string>>{
+           {a, "--threads 1"}, {b, "--threads 2"}, {s0, "--threads 2 --shard 0/2"}, {s1, "--threads 1 --shard 1/2"}}) {
+    const auto r = test::Run(Eval(common + " " + extra + " --out " + out.string()));
+    INFO(extra << ": " << r.err);
+    REQUIRE(r.exit_code == 0);
+  }
+  const std::string ra = test::ReadBytes((a / "records.csv").string());
+  CHECK(Lines(ra).size() == 1 + 2 * 2 * 18);
+  CHECK(ra == test::ReadBytes((b / "records.csv").string()));
+  CHECK(test::ReadBytes((a / "results.md").string()) == test::ReadBytes((b / "results.md").string()));
+  // Parts hold half the rollouts each; merged they are the one run.
+  CHECK(Lines(test::ReadBytes((s0 / "records.csv").string())).size() == 1 + 36);
+  const auto mr = test::Run(Eval("--merge " + s0.string() + " " + s1.string() + " --out " + m.string()));
+  INFO(mr.err);
+  REQUIRE(mr.exit_code == 0);
+  CHECK(test::ReadBytes((m / "records.csv").string()) == ra);
+  CHECK(test::ReadBytes((m / "results.md").string()) == test::ReadBytes((a / "results.md").string()));
+  // A part missing: refused.
+  const auto bad = test::Run(Eval("--merge " + s0.string() + " --out " + (dir.path / "m2").string()));
+  CHECK(bad.exit_code == 2);
+  CHECK(bad.err.find("missing") != std::string::npos);
+  // One rollout, re-run alone from its job index, gives the same record (final state hash included).
+  const auto lines = Lines(ra);
+  for (int job : {5, 40, 71}) {
+    const auto j = test::Run(Eval(common + " --job " + std::to_string(job) + " --out " + (dir.path / "job").string()));
+    INFO(j.err);
+    REQUIRE(j.exit_code == 0);
+    const auto jl = Lines(j.out);
+    REQUIRE(jl.size() == 2);
+    CHECK(jl[1] == lines[job + 1]);
+  }
+}
+
+TEST_CASE("pg-robustness: levels 0 to --max-perturb, the plots, and the same perturbation for every model", "[eval][robustness]") {
+  test::TempDir dir;
+  const auto r = test::Run(std::string(PG_ROBUSTNESS_EXE) + " --models builtin:replay builtin:random --tasks " + Experts() +
+                           " --horizon 30 --max-perturb 0.2 --step 0.1 --threads 2 --out " + dir.path.string());
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  CHECK(fs::file_size(dir.path / "robustness.png") > 1000);
+  CHECK(fs::file_size(dir.path / "robustness_per_task.png") > 1000);
+  CHECK(r.out.find("| 0 m | 0.1 m | 0.2 m |") != std::string::npos);
+  // Records: achieved perturbation (column 14) is identical for the two models at each (level, demo).
+  const auto lines = Lines(test::ReadBytes((dir.path / "records.csv").string()));
+  REQUIRE(lines.size() == 1 + 3 * 2 * 18);
+  auto col = [](const std::string& l, int c) {
+    std::stringstream ss(l);
+    std::string x;
+    for (int i = 0; i <= c; ++i) std::getline(ss, x, ',');
+    return x;
+  };
+  for (int level = 0; level < 3; ++level)
+    for (int i = 0; i < 18; ++i) {
+      const std::string& a = lines[1 + level * 36 + i];
+      const std::string& b = lines[1 + level * 36 + 18 + i];
+      CHECK(col(a, 13) == col(b, 13));
+      if (level > 0) CHECK(std::stod(col(a, 13)) > 0.05);
+    }
+}
+
+TEST_CASE("pg-eval: bad input gives one line and exit 2", "[eval][bad-input]") {
+  test::TempDir dir;
+  const std::string play = (dir.path / "play.h5").string();
+  REQUIRE(test::Run(std::string(PG_COLLECT_EXE) + " play --minutes 0.1 --slot-minutes 0.1 --threads 1 --out " + play).exit_code == 0);
+  const std::string out = " --out " + (dir.path / "o").string();
+  struct Case {
+    std::string args, expect;
+  };
+  const std::vector<Case> cases = {
+      {"--models builtin:replay --tasks " + play, "must be an expert set"},
+      {"--models builtin:replay --tasks " + Experts() + " --split val", "/mask/val: no such split"},
+      {"--models builtin:nothing --tasks " + Experts(), "unknown built-in model"},
+      {"--models " + (dir.path / "nope").string() + " --tasks " + Experts(), "not a model directory"},
+      {"--models builtin:replay --tasks " + (dir.path / "missing.h5").string(), "missing.h5"},
+      {"--models builtin:replay --tasks " + Experts() + " --shard 2/2", "--shard"},
+      {"--models builtin:replay --tasks " + Experts() + " --levels 0 -0.1", "--levels"},
+      {"--models builtin:replay --tasks " + Experts() + " --horizon 0", "horizon"},
+  };
+  for (const auto& c : cases) {
+    const auto r = test::Run(Eval(c.args + out));
+    INFO(c.args << "\n" << r.err);
+    CHECK(r.exit_code == 2);
+    CHECK(r.err.find(c.expect) != std::string::npos);
+    CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+  }
+}
