@@ -111,7 +111,8 @@ std::vector<eval::ModelInfo> ParseModelsJson(const std::string& text, const std:
 std::string ConfigJson(const Options& o, const std::vector<eval::ModelInfo>& ms) {
   std::string s = "{\"command\": " + JsonString(kApp) + ", \"tasks\": " + JsonString(o.tasks) + ", \"split\": " +
                   JsonString(o.split) + ", \"seed\": " + std::to_string(o.eval.seed) + ", \"horizon\": " +
-                  std::to_string(o.eval.horizon) + ", \"levels\": [";
+                  std::to_string(o.eval.horizon) + ", \"stop_on_success\": " + (o.eval.stop_on_success ? "true" : "false") +
+                  ", \"levels\": [";
   for (size_t i = 0; i < o.eval.levels.size(); ++i) s += (i ? ", " : "") + Num(o.eval.levels[i]);
   s += "], \"models\": [";
   for (size_t i = 0; i < ms.size(); ++i) s += (i ? ", " : "") + JsonString(ms[i].dir);
@@ -271,6 +272,8 @@ int EvalMain(int argc, char** argv) {
                  "a contact sheet per model, in OUT/videos")->capture_default_str()->check(CLI::Range(0, 1000));
   app.add_option("--video-size", o.video_size, "Video image size")->capture_default_str()->check(CLI::Range(16, 1024));
   app.add_option("--job", o.job, "Re-run one rollout (its job index in records.csv) and print its record");
+  app.add_flag("--stop-on-success", o.eval.stop_on_success, "End a rollout at its first success (faster; success at "
+               "the end is then not measured)");
   app.add_option("--scene", o.scene, "Scene file")->capture_default_str();
   try {
     app.parse(argc, argv);

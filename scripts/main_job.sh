@@ -1,0 +1,98 @@
+#!/usr/bin/env bash
+# The main job: the paper's experiment end to end on the built-in default — collect play and
+# expert data, train Play-LMP, Play-GCBC, BC (18 policies) and Multitask BC, evaluate them on the
+# 18 tasks (held-out test demos), run the robustness sweep to 0.4 m, print the paper-style table
+# and write the plots. Every stage writes into OUT and is skipped when its output is already
+# there, so a killed run continues where it stopped (training resumes from its checkpoint).
+#
+#   scripts/main_job.sh [--full] [--out DIR] [--threads N]
+#
+# default  ~30 minutes on 2 cores: 60 min of play, 20/5/10 expert demos per task, short training,
+#          robustness at 0, 0.1, ..., 0.4 m.
+# --full   the paper-scale experiment: 180 min of play, 100/10/10 demos per task, long training,
+#          3 LMP seeds, robustness at 0, 0.05, ..., 0.4 m, and the data ablation (30/60/90/180 min).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+full=0
+out=""
+threads=2
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --full) full=1 ;;
+    --out) out="$2"; shift ;;
+    --threads) threads="$2"; shift ;;
+    -h|--help) sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    *) echo "main_job.sh: error: unknown argument '$1' (see --help)" >&2; exit 2 ;;
+  esac
+  shift
+done
+B=build
+if [ $full -eq 1 ]; then
+  out=${out:-runs/full}
+  play_min=180; demos=100; val=10; test=10
+  steps_lmp=${PG_STEPS_LMP:-20000}; steps_gcbc=${PG_STEPS_GCBC:-20000}; steps_bc=${PG_STEPS_BC:-3000}; steps_mtbc=${PG_STEPS_MTBC:-20000}
+  lmp_seeds="1 2 3"; levels="0 0.05 0.1 0.15 0.2 0.25 0.3 0.35 0.4"; ablation="30 60 90 180"
+else
+  out=${out:-runs/main}
+  play_min=60; demos=20; val=5; test=10
+  steps_lmp=${PG_STEPS_LMP:-3000}; steps_gcbc=${PG_STEPS_GCBC:-3000}; steps_bc=${PG_STEPS_BC:-300}; steps_mtbc=${PG_STEPS_MTBC:-3000}
+  lmp_seeds="1"; levels="0 0.1 0.2 0.3 0.4"; ablation=""
+fi
+mkdir -p "$out"
+t0=$(date +%s)
+stage() { printf '\n== [%4ds] %s\n' $(( $(date +%s) - t0 )) "$*" >&2; }
+git_hash=$(git rev-parse --short=12 HEAD 2>/dev/null || echo unknown)
+cat > "$out/main_job.json" <<JSON
+{"command": "scripts/main_job.sh$([ $full -eq 1 ] && echo ' --full')", "git": "$git_hash", "play_minutes": $play_min,
+ "demos": $demos, "val": $val, "test": $test, "steps": {"lmp": $steps_lmp, "gcbc": $steps_gcbc, "bc": $steps_bc, "mtbc": $steps_mtbc},
+ "lmp_seeds": "$lmp_seeds", "levels": "$levels", "threads": $threads}
+JSON
+
+stage "collect: $play_min minutes of play"
+[ -f "$out/play.h5" ] || $B/pg-collect play --minutes "$play_min" --seed 1 --threads "$threads" --out "$out/play.h5"
+stage "collect: expert demos ($demos train / $val val / $test test per task)"
+[ -f "$out/expert.h5" ] || $B/pg-collect expert --demos "$demos" --val "$val" --test "$test" --seed 1 --threads "$threads" --out "$out/expert.h5"
+
+train() {  # method data steps seed dir
+  local dir="$5"
+  if [ -f "$dir/done" ]; then return 0; fi
+  if [ -f "$dir/config.json" ]; then
+    $B/pg-train --resume "$dir"
+  else
+    $B/pg-train --method "$1" --data "$2" --steps "$3" --seed "$4" --threads "$threads" --checkpoint-every 500 --out "$dir"
+  fi
+  touch "$dir/done"
+}
+models=()
+for s in $lmp_seeds; do
+  stage "train: Play-LMP seed $s ($steps_lmp steps)"
+  train lmp "$out/play.h5" "$steps_lmp" "$s" "$out/models/lmp_s$s"; models+=("$out/models/lmp_s$s")
+done
+stage "train: Play-GCBC ($steps_gcbc steps)"
+train gcbc "$out/play.h5" "$steps_gcbc" 1 "$out/models/gcbc_s1"; models+=("$out/models/gcbc_s1")
+stage "train: BC, one policy per task ($steps_bc steps each)"
+train bc "$out/expert.h5" "$steps_bc" 1 "$out/models/bc_s1"; models+=("$out/models/bc_s1")
+stage "train: Multitask BC ($steps_mtbc steps)"
+train mtbc "$out/expert.h5" "$steps_mtbc" 1 "$out/models/mtbc_s1"; models+=("$out/models/mtbc_s1")
+
+stage "evaluate: 18 tasks, test split"
+[ -f "$out/eval/results.md" ] || $B/pg-eval --models "${models[@]}" --tasks "$out/expert.h5" --split test \
+    --threads "$threads" --video 1 --out "$out/eval" > /dev/null
+stage "robustness: levels $levels m"
+[ -f "$out/robustness/results.md" ] || $B/pg-robustness --models "${models[@]}" --tasks "$out/expert.h5" --split test \
+    --levels $levels --threads "$threads" --stop-on-success --out "$out/robustness" > /dev/null
+
+for m in $ablation; do
+  stage "ablation: LMP and GCBC on the first $m minutes of play"
+  # Play is collected in independently seeded 10-minute slots: the first M minutes of the
+  # 180-minute set are exactly what --minutes M with the same seed collects.
+  [ -f "$out/ablation/play_$m.h5" ] || { mkdir -p "$out/ablation"; $B/pg-collect play --minutes "$m" --seed 1 --threads "$threads" --out "$out/ablation/play_$m.h5"; }
+  train lmp "$out/ablation/play_$m.h5" "$steps_lmp" 1 "$out/ablation/lmp_$m"
+  train gcbc "$out/ablation/play_$m.h5" "$steps_gcbc" 1 "$out/ablation/gcbc_$m"
+  [ -f "$out/ablation/eval_$m/results.md" ] || $B/pg-eval --models "$out/ablation/lmp_$m" "$out/ablation/gcbc_$m" \
+      --tasks "$out/expert.h5" --threads "$threads" --out "$out/ablation/eval_$m" > /dev/null
+done
+
+stage "done in $(( $(date +%s) - t0 )) s: $out/eval/results.md, $out/robustness/robustness.png"
+sed -n '/## 18-task success/,/## Per task/p' "$out/eval/results.md" | sed '$d'
+sed -n '/## Success % against/,$p' "$out/robustness/results.md"
