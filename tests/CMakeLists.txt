@@ -32,7 +32,8 @@ target_link_libraries(test_apps PRIVATE pg_apps_common pg_rollout)
 pg_test(test_rollout rollout/rollout_test.cpp)
 target_link_libraries(test_rollout PRIVATE pg_rollout)
 
-pg_test(test_eval eval/eval_test.cpp)
+pg_test(test_eval eval/eval_test.cpp eval/tsne_test.cpp)
+target_link_libraries(test_eval PRIVATE pg_eval)
 target_compile_definitions(test_eval PRIVATE PG_EVAL_EXE="$<TARGET_FILE:pg-eval>" PG_ROBUSTNESS_EXE="$<TARGET_FILE:pg-robustness>")
 add_dependencies(test_eval pg-eval pg-robustness)
 
