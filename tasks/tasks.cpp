@@ -36,8 +36,12 @@ const Info kInfo[kNumTasks] = {
     {Task::kPullOutOfShelf, "pull_out_of_shelf", "Retrieve the block from the shelf and put it on the desk"},
 };
 
-bool Opened(double now, double start) { return now >= kOpenedAtLeast && now - start >= kMovedAtLeast; }
-bool Closed(double now, double start) { return now <= kClosedAtMost && start - now >= kMovedAtLeast; }
+bool Opened(double now, double start, const Thresholds& th) {
+  return now >= th.opened_at_least && now - start >= th.moved_at_least;
+}
+bool Closed(double now, double start, const Thresholds& th) {
+  return now <= th.closed_at_most && start - now >= th.moved_at_least;
+}
 
 }  // namespace
 
@@ -118,35 +122,54 @@ bool BlockInShelf(const Snapshot& s) {
          p.z() < kShelfZ + RestHeight(s) + kRestSlackM;
 }
 
-bool BlockLifted(const Snapshot& s) {
-  const Eigen::Vector3d p = BlockPos(s);
-  // Lowest point of the block above the desk top.
+double BlockBottomZ(const Snapshot& s) {
   const Eigen::Matrix3d r = BlockRot(s);
   const double half_z = std::abs(r(2, 0)) * kBlockHalfLong + (std::abs(r(2, 1)) + std::abs(r(2, 2))) * kBlockHalfShort;
-  return p.z() - half_z > kDeskTopZ + kLiftedM;
+  return BlockPos(s).z() - half_z;
+}
+
+bool BlockHeld(const Snapshot& s) {
+  const double fingers = 0.5 * (s.obs[6] + s.obs[7]);
+  if (fingers < kHeldFingerMinM || fingers > kHeldFingerMaxM) return false;
+  // Gripper frame relative to the top-down reference: x = closing axis, z = up when top-down.
+  const Eigen::Matrix3d g = robot::MatrixFromEuler(Eigen::Vector3d(s.obs[3], s.obs[4], s.obs[5]));
+  const Eigen::Vector3d d = g.transpose() * (BlockPos(s) - Eigen::Vector3d(s.obs[0], s.obs[1], s.obs[2]));
+  return std::abs(d.x()) <= kHeldMaxCloseOffsetM && std::abs(d.y()) <= kHeldMaxAlongM && std::abs(d.z()) <= kHeldMaxDepthM;
+}
+
+bool BlockLifted(const Snapshot& start, const Snapshot& now) {
+  return BlockHeld(now) && BlockBottomZ(now) >= BlockBottomZ(start) + kLiftedM && !BlockOnDesk(now) &&
+         !BlockInShelf(now) && !BlockInDrawer(now);
 }
 
 bool Success(Task t, const Snapshot& start, const Snapshot& goal, const Snapshot& now) {
+  return Success(t, start, goal, now, Thresholds());
+}
+
+bool Success(Task t, const Snapshot& start, const Snapshot& goal, const Snapshot& now, const Thresholds& th) {
   const robot::Observation& o = now.obs;
   const robot::Observation& o0 = start.obs;
   switch (t) {
     case Task::kGraspLift:
       return BlockInDrawer(start) && BlockOnDesk(now);
     case Task::kGraspUpright:
+      return BlockUpright(start) && BlockOnDesk(start) && BlockLifted(start, now) &&
+             (BlockPos(now) - BlockPos(goal)).norm() < kGoalPosTolM;
     case Task::kGraspFlat:
-      return BlockLifted(now) && (BlockPos(now) - BlockPos(goal)).norm() < kGoalPosTolM;
+      return BlockFlat(start) && BlockOnDesk(start) && BlockLifted(start, now) &&
+             (BlockPos(now) - BlockPos(goal)).norm() < kGoalPosTolM;
     case Task::kOpenSliding:
-      return Opened(o[14], o0[14]);
+      return Opened(o[14], o0[14], th);
     case Task::kCloseSliding:
-      return Closed(o[14], o0[14]);
+      return Closed(o[14], o0[14], th);
     case Task::kOpenDrawer:
-      return Opened(o[15], o0[15]);
+      return Opened(o[15], o0[15], th);
     case Task::kCloseDrawer:
-      return Closed(o[15], o0[15]);
+      return Closed(o[15], o0[15], th);
     case Task::kSweepObject:
       return !BlockInDrawer(start) && BlockInDrawer(now);
     case Task::kKnockObject:
-      return BlockUpright(start) && BlockTiltRad(now) > kKnockedTiltRad && !BlockLifted(now);
+      return BlockUpright(start) && BlockTiltRad(now) > kKnockedTiltRad && !BlockHeld(now);
     case Task::kPushRed:
       return now.lights[0] != start.lights[0];
     case Task::kPushGreen:
@@ -158,14 +181,14 @@ bool Success(Task t, const Snapshot& start, const Snapshot& goal, const Snapshot
       const double turn = WrapAngle(BlockHeadingRad(now) - BlockHeadingRad(start));
       const double want = t == Task::kRotateLeft ? turn : -turn;
       const double travel = (BlockPos(now) - BlockPos(start)).head<2>().norm();
-      return BlockFlat(start) && BlockFlat(now) && BlockOnDesk(now) && want >= kRotateMinRad && want <= kRotateMaxRad &&
+      return BlockFlat(start) && BlockFlat(now) && BlockOnDesk(now) && want >= th.rotate_min_rad && want <= th.rotate_max_rad &&
              travel < kRotateMaxTravelM;
     }
     case Task::kSweepLeft:
     case Task::kSweepRight: {
       const double dx = BlockPos(now).x() - BlockPos(start).x();
       const double moved = t == Task::kSweepLeft ? -dx : dx;
-      return BlockFlat(now) && BlockOnDesk(now) && moved >= kSweepMinM &&
+      return BlockFlat(now) && BlockOnDesk(now) && moved >= th.sweep_min_m &&
              std::abs(BlockPos(now).x() - BlockPos(goal).x()) < kSweepGoalTolM &&
              std::abs(BlockPos(now).y() - BlockPos(start).y()) < kSweepMaxLateralM;
     }

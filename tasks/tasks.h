@@ -50,6 +50,9 @@ Snapshot Snap(const robot::Controller& c, const physics::State& s);
 
 // Success of task t for a rollout that started at `start`, was given `goal`, and is at `now`.
 bool Success(Task t, const Snapshot& start, const Snapshot& goal, const Snapshot& now);
+// The same with the opposite-separating thresholds given (tests break them on purpose).
+struct Thresholds;
+bool Success(Task t, const Snapshot& start, const Snapshot& goal, const Snapshot& now, const Thresholds& th);
 
 // Geometric predicates over one snapshot.
 Eigen::Vector3d BlockPos(const Snapshot& s);
@@ -61,7 +64,14 @@ double BlockHeadingRad(const Snapshot& s);  // direction of the long axis in the
 bool BlockOnDesk(const Snapshot& s);        // resting on the open desk surface
 bool BlockInDrawer(const Snapshot& s);
 bool BlockInShelf(const Snapshot& s);
-bool BlockLifted(const Snapshot& s);        // clear of every surface, i.e. held
+// Held by the gripper: the block centre lies between the finger pads (kHeld* offsets in the
+// gripper frame) and the fingers are closed on it (opening within [kHeldFingerMinM,
+// kHeldFingerMaxM]; neither open nor closed on nothing).
+bool BlockHeld(const Snapshot& s);
+double BlockBottomZ(const Snapshot& s);     // lowest point of the block (world z)
+// Lifted: held at `now`, its lowest point at least kLiftedM above its lowest point at `start`
+// (the surface it left). A block resting anywhere, e.g. in the shelf, is never lifted.
+bool BlockLifted(const Snapshot& start, const Snapshot& now);
 double WrapAngle(double a);                 // into (-pi, pi]
 
 }  // namespace pg::tasks

@@ -22,7 +22,16 @@ constexpr double kBlockHalfLong = 0.05, kBlockHalfShort = 0.025;
 constexpr double kUprightTiltRad = 20.0 * M_PI / 180;  // long axis within 20 deg of vertical
 constexpr double kFlatTiltRad = 70.0 * M_PI / 180;     // long axis within 20 deg of horizontal
 constexpr double kRestSlackM = 0.015;  // block centre at most this far above resting height
-constexpr double kLiftedM = 0.05;      // block bottom this far above the desk = lifted
+constexpr double kLiftedM = 0.05;      // held block's bottom this far above where it rested = lifted
+
+// "Held": the block is between the fingers and the fingers are closed on it (tasks.h BlockHeld).
+// Offsets of the block centre from the tool centre point in the gripper frame (x = the fingers'
+// closing axis, y = along the pads, z = against the approach direction).
+constexpr double kHeldFingerMinM = 0.015;   // finger opening each side: a 5 cm face gives 0.025,
+constexpr double kHeldFingerMaxM = 0.034;   // empty-closed 0, open 0.038-0.045
+constexpr double kHeldMaxCloseOffsetM = 0.015;  // centred between the pads (they close symmetrically)
+constexpr double kHeldMaxAlongM = 0.05;         // the pads touch the block somewhere along its length
+constexpr double kHeldMaxDepthM = 0.06;         // within the pads' 7 cm height
 
 // Articulations (open amounts in [0, 1]).
 constexpr double kOpenedAtLeast = 0.75;   // door / drawer "open"
@@ -38,5 +47,17 @@ constexpr double kRotateMinRad = 60.0 * M_PI / 180;   // rotate: 60..120 deg abo
 constexpr double kRotateMaxRad = 120.0 * M_PI / 180;
 constexpr double kRotateMaxTravelM = 0.10;            // ... staying roughly in place
 constexpr double kKnockedTiltRad = 60.0 * M_PI / 180; // knock: long axis > 60 deg from vertical
+
+// The thresholds that keep opposite tasks apart, as values a test can change (Success() with a
+// Thresholds argument): tests/tasks/opposite_test.cpp breaks them on purpose to show that its
+// check fails when they no longer separate the pairs.
+struct Thresholds {
+  double opened_at_least = kOpenedAtLeast;
+  double closed_at_most = kClosedAtMost;
+  double moved_at_least = kMovedAtLeast;
+  double rotate_min_rad = kRotateMinRad;
+  double rotate_max_rad = kRotateMaxRad;
+  double sweep_min_m = kSweepMinM;
+};
 
 }  // namespace pg::tasks
