@@ -3,5 +3,6 @@ add_library(pg_tasks
   tasks.cpp
   experts.cpp
   operator.cpp
-  play.cpp)
+  play.cpp
+  events.cpp)
 target_link_libraries(pg_tasks PUBLIC pg_robot)

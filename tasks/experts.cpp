@@ -175,6 +175,32 @@ Path Retreat(const Snapshot& s, double speed, Rng& rng) {
   return {W(Tcp(s, 0), Tcp(s, 1), std::max(Tcp(s, 2) + 0.1, kSafeZ), s.obs[5], s.obs[6], 0.6 / speed)};
 }
 
+Path StandUp(const Snapshot& s, const Eigen::Vector2d& where, double roll, double speed, Rng& rng) {
+  const double t = 1.0 / speed;
+  const Eigen::Vector3d b = BlockPos(s);
+  const double yaw = GraspYaw(s);
+  const double gz = b.z() + (kFlatGraspZ - (kDeskTopZ + kBlockHalfShort));
+  const double lift = kDeskTopZ + 0.16 + rng.Uniform(0.0, 0.04);
+  const Eigen::Vector3d up_rpy(0, 0, yaw), turned(roll, 0, yaw);
+  // After the roll the block hangs at the tool centre with its long axis |roll| from horizontal:
+  // its lowest corner is half its length (projected) plus half its width (projected) below.
+  const double tilt = M_PI / 2 - std::abs(roll);
+  const double low = kBlockHalfLong * std::cos(tilt) + kBlockHalfShort * std::sin(tilt);
+  const Eigen::Vector3d set(where.x(), where.y(), kDeskTopZ + low + 0.004);
+  // Approach direction after the roll (reference approach is -z).
+  const Eigen::Vector3d approach = robot::MatrixFromEuler(turned) * Eigen::Vector3d(0, 0, -1);
+  auto at = [](const Eigen::Vector3d& p, const Eigen::Vector3d& rpy, double f, double sec) {
+    return robot::Waypoint{p, rpy, f, sec};
+  };
+  return {at({b.x(), b.y(), gz + 0.13}, up_rpy, kOpen, 1.3 * t), at({b.x(), b.y(), gz}, up_rpy, kOpen, 0.9 * t),
+          at({b.x(), b.y(), gz}, up_rpy, kClosed, 0.5 * t), at({b.x(), b.y(), gz}, up_rpy, kClosed, 0.15 * t),
+          at({b.x(), b.y(), lift}, up_rpy, kClosed, 0.9 * t),
+          at({set.x(), set.y(), lift}, turned, kClosed, 1.5 * t),
+          at(set + Eigen::Vector3d(0, 0, 0.015), turned, kClosed, 0.7 * t), at(set, turned, kClosed, 0.3 * t),
+          at(set, turned, kOpen, 0.4 * t), at(set - 0.07 * approach, turned, kOpen, 0.6 * t),
+          at(set - 0.07 * approach + Eigen::Vector3d(0, 0, 0.12), up_rpy, kOpen, 0.8 * t)};
+}
+
 Path GoHome(const robot::Controller& c, double speed) {
   const Eigen::Isometry3d home = c.arm().Tcp(c.arm().home());
   return {W(home.translation(), 0, c.model().robot.home_fingers[0], 1.5 / speed)};

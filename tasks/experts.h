@@ -34,6 +34,11 @@ Path PressButton(int button, double speed, Rng& rng);
 Path PushBlock(const Snapshot& s, const Eigen::Vector2d& dir, double distance, double speed, Rng& rng, double push_z);
 Path RotateBlock(const Snapshot& s, double angle, double speed, Rng& rng);
 Path Retreat(const Snapshot& s, double speed, Rng& rng);
+// Stand a flat block on its end: grasp it across its width `along` metres from its centre, lift,
+// roll the gripper about its closing axis by `roll` (|roll| about 1.3 rad: the long axis ends
+// within 20 degrees of vertical), set the lower end on the desk at `where` (x, y), let go and back
+// off along the approach.
+Path StandUp(const Snapshot& s, const Eigen::Vector2d& where, double roll, double speed, Rng& rng);
 Path GoHome(const robot::Controller& c, double speed);
 }  // namespace prim
 

@@ -1,5 +1,6 @@
 #include "tasks/operator.h"
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 
@@ -30,7 +31,8 @@ const std::vector<std::string>& Operator::Repertoire() {
       "open_door", "close_door", "slide_door_partly", "open_drawer", "close_drawer", "drawer_partly",
       "press_button", "press_button_twice", "pick_place_desk", "lift_and_hold", "put_in_shelf",
       "put_in_drawer", "sweep_into_drawer", "push_block", "rotate_block", "knock_over", "drop_block",
-      "door_with_block", "pull_from_shelf", "push_in_shelf", "pick_from_drawer", "grab_anywhere", "fidget"};
+      "door_with_block", "pull_from_shelf", "push_in_shelf", "pick_from_drawer", "grab_anywhere", "stand_up",
+      "lift_upright", "place_by_drawer", "fidget"};
   return r;
 }
 
@@ -57,6 +59,15 @@ prim::Path Operator::Next(const Snapshot& s, Rng& rng, std::string* behaviour, c
     }
     return t;
   };
+  // Play grasps anywhere along the block, not at its centre as the experts do.
+  auto offgrip = [&](Snapshot t) {
+    if (BlockFlat(t)) {
+      const double h = BlockHeadingRad(t), a = rng.Uniform(-0.025, 0.025);
+      t.obs[8] += a * std::cos(h);
+      t.obs[9] += a * std::sin(h);
+    }
+    return aim(t);
+  };
   auto jitter = [&](Path p) {
     for (auto& w : p) {
       w.position.x() += rng.Uniform(-o_.noise_m, o_.noise_m);
@@ -68,7 +79,7 @@ prim::Path Operator::Next(const Snapshot& s, Rng& rng, std::string* behaviour, c
   };
   // Grasp, carry and place; sometimes the block slips out on the way.
   auto carry = [&](const Eigen::Vector3d& to, double yaw, double travel_z) {
-    Path p = GraspBlock(aim(s), speed, rng, travel_z);
+    Path p = GraspBlock(offgrip(s), speed, rng, travel_z);
     if (rng.Bernoulli(o_.drop_probability)) {
       const Eigen::Vector3d mid = 0.5 * (b + to) + Eigen::Vector3d(0, 0, travel_z - 0.5 * (b.z() + to.z()));
       p.push_back({mid, Eigen::Vector3d(0, 0, yaw), 0.0, 0.8 / speed});
@@ -85,12 +96,12 @@ prim::Path Operator::Next(const Snapshot& s, Rng& rng, std::string* behaviour, c
   c.push_back({"open_door", door < 0.6 ? 1.0 : 0.0, [&] { return SlideDoor(s, rng.Uniform(0.8, 1.0), speed, rng); }});
   c.push_back({"close_door", door > 0.4 ? 1.0 : 0.0, [&] { return SlideDoor(s, rng.Uniform(0.0, 0.2), speed, rng); }});
   c.push_back({"slide_door_partly", 0.4, [&] { return SlideDoor(s, rng.Uniform(0.0, 1.0), speed, rng); }});
-  c.push_back({"open_drawer", drawer < 0.6 ? (in_drawer ? 2.0 : 1.0) : 0.0,
+  c.push_back({"open_drawer", drawer < 0.6 ? (in_drawer ? 2.5 : 1.6) : 0.0,
                [&] { return MoveDrawer(s, rng.Uniform(0.85, 1.0), speed, rng); }});
-  c.push_back({"close_drawer", drawer > 0.4 && !(in_drawer && drawer < 0.8) ? 1.0 : 0.0,
+  c.push_back({"close_drawer", drawer > 0.4 && !(in_drawer && drawer < 0.8) ? 1.3 : 0.0,
                [&] { return MoveDrawer(s, rng.Uniform(0.0, 0.15), speed, rng); }});
   c.push_back({"drawer_partly", 0.4, [&] { return MoveDrawer(s, rng.Uniform(0.0, 1.0), speed, rng); }});
-  c.push_back({"press_button", 1.5, [&] { return PressButton(static_cast<int>(rng.Below(3)), speed, rng); }});
+  c.push_back({"press_button", 1.2, [&] { return PressButton(static_cast<int>(rng.Below(3)), speed, rng); }});
   c.push_back({"press_button_twice", 0.3, [&] {
                  const int k = static_cast<int>(rng.Below(3));
                  Path p = PressButton(k, speed, rng), q = PressButton(k, speed * 1.3, rng);
@@ -104,7 +115,7 @@ prim::Path Operator::Next(const Snapshot& s, Rng& rng, std::string* behaviour, c
                    return carry(DeskSpot(rng), HalfTurn(GraspYaw(s) + rng.Uniform(-1.2, 1.2)), rng.Uniform(0.70, 0.85));
                  }});
     c.push_back({"lift_and_hold", 0.8 * block_w, [&] {
-                   Path p = GraspBlock(aim(s), speed, rng, rng.Uniform(0.72, 0.9));
+                   Path p = GraspBlock(offgrip(s), speed, rng, rng.Uniform(0.72, 0.9));
                    const Eigen::Vector3d to(b.x() + rng.Uniform(-0.08, 0.08), b.y() + rng.Uniform(-0.06, 0.06),
                                             rng.Uniform(0.75, 0.9));
                    p.push_back({to, p.back().rpy, 0.0, 0.9 / speed});
@@ -113,15 +124,15 @@ prim::Path Operator::Next(const Snapshot& s, Rng& rng, std::string* behaviour, c
                    p.insert(p.end(), place.begin(), place.end());
                    return p;
                  }});
-    c.push_back({"put_in_shelf", 1.0 * block_w, [&] { return carry(ShelfSpot(rng), GraspYaw(s), 0.98); }});
-    c.push_back({"put_in_drawer", drawer > 0.85 ? block_w : 0.0, [&] {
+    c.push_back({"put_in_shelf", 1.6 * block_w, [&] { return carry(ShelfSpot(rng), GraspYaw(s), 0.98); }});
+    c.push_back({"put_in_drawer", drawer > 0.85 ? 3.0 * block_w : 0.0, [&] {
                    const double front = kDrawerMinYClosed - drawer * kDrawerTravelM;
                    const Eigen::Vector3d to(rng.Uniform(0.20, 0.32), front + 0.065 + rng.Uniform(0, 0.02),
                                             kDrawerBottomZ + kBlockHalfShort + 0.01);
                    return carry(to, 0.0, 0.72);
                  }});
     const bool sweepable = on_desk && drawer > 0.9 && b.x() > 0.17 && b.x() < 0.35 && BlockFlat(s);
-    c.push_back({"sweep_into_drawer", sweepable ? 1.5 : 0.0, [&] {
+    c.push_back({"sweep_into_drawer", sweepable ? 4.0 : 0.0, [&] {
                    return PushBlock(aim(s), Eigen::Vector2d(0, -1), b.y() + 0.29, speed, rng, kFlatZ + 0.002);
                  }});
     c.push_back({"push_block", 1.2 * block_w, [&] {
@@ -139,14 +150,41 @@ prim::Path Operator::Next(const Snapshot& s, Rng& rng, std::string* behaviour, c
                    const double z = BlockUpright(s) ? kDeskTopZ + rng.Uniform(0.03, 0.09) : kFlatZ + 0.002;
                    return PushBlock(aim(s), dir, dist, speed, rng, z);
                  }});
-    c.push_back({"rotate_block", BlockFlat(s) ? 0.9 * block_w : 0.0, [&] {
-                   const double a = (rng.Bernoulli(0.5) ? 1 : -1) * rng.Uniform(0.5, 1.8);
+    c.push_back({"rotate_block", BlockFlat(s) ? 2.0 * block_w : 0.0, [&] {
+                   // Either way, by anything from a third of a turn to a little over a quarter.
+                   const double a = (rng.Bernoulli(0.5) ? 1 : -1) * rng.Uniform(0.7, 2.0);
                    return RotateBlock(aim(s), a, speed, rng);
                  }});
-    c.push_back({"knock_over", BlockUpright(s) ? 2.0 * block_w : 0.0, [&] {
-                   const double centre[3] = {0.0, M_PI, -M_PI / 2};
-                   const double a = centre[rng.Below(b.y() > -0.08 ? 3 : 2)] + rng.Uniform(-0.4, 0.4);
-                   return PushBlock(s, Eigen::Vector2d(std::cos(a), std::sin(a)), 0.12, speed, rng, kDeskTopZ + 0.10);
+    c.push_back({"knock_over", BlockUpright(s) ? 2.5 * block_w : 0.0, [&] {
+                   // Any direction but into the cabinet, at a varying height and push length.
+                   const double a = rng.Uniform(-M_PI, 0.0) + (rng.Bernoulli(0.3) ? rng.Uniform(-0.5, 0.5) : 0.0);
+                   return PushBlock(s, Eigen::Vector2d(std::cos(a), std::sin(a)), rng.Uniform(0.08, 0.16),
+                                    speed * rng.Uniform(1.0, 1.8), rng, kDeskTopZ + rng.Uniform(0.075, 0.1));
+                 }});
+    // Stand a flat block on its end, where it lies or somewhere else on the desk.
+    c.push_back({"stand_up", on_desk && BlockFlat(s) ? 2.2 : 0.0, [&] {
+                   const Eigen::Vector2d where = rng.Bernoulli(0.5)
+                       ? Eigen::Vector2d(b.x() + rng.Uniform(-0.05, 0.05), b.y() + rng.Uniform(-0.03, 0.03))
+                       : Eigen::Vector2d(rng.Uniform(-0.3, 0.3), rng.Uniform(-0.13, -0.04));
+                   const Eigen::Vector2d w(std::clamp(where.x(), -0.35, 0.35), std::clamp(where.y(), -0.14, -0.03));
+                   return StandUp(offgrip(s), w, (rng.Bernoulli(0.5) ? 1 : -1) * rng.Uniform(1.22, 1.38), speed, rng);
+                 }});
+    // Pick an upright block up by its top and wave it about before setting it down (flat).
+    c.push_back({"lift_upright", on_desk && BlockUpright(s) ? 1.5 : 0.0, [&] {
+                   Path p = GraspBlock(aim(s), speed, rng, rng.Uniform(0.76, 0.9));
+                   const double yaw = p.back().rpy.z();
+                   for (int k = 0, n = 1 + static_cast<int>(rng.Below(2)); k < n; ++k)
+                     p.push_back({Eigen::Vector3d(b.x() + rng.Uniform(-0.1, 0.1), b.y() + rng.Uniform(-0.05, 0.05),
+                                                  rng.Uniform(0.76, 0.9)),
+                                  Eigen::Vector3d(0, 0, yaw + rng.Uniform(-0.5, 0.5)), 0.0, rng.Uniform(0.5, 1.2) / speed});
+                   const Path place = PlaceBlock(DeskSpot(rng), p.back().rpy.z(), speed, rng, p.back().position.z());
+                   p.insert(p.end(), place.begin(), place.end());
+                   return p;
+                 }});
+    // With the drawer open, put the block down in front of it (where it can be swept in).
+    c.push_back({"place_by_drawer", on_desk && drawer > 0.85 && !sweepable ? 2.0 : 0.0, [&] {
+                   const Eigen::Vector3d to(rng.Uniform(0.2, 0.32), rng.Uniform(-0.11, -0.05), kFlatZ);
+                   return carry(to, HalfTurn(rng.Uniform(-0.3, 0.3) + M_PI / 2), rng.Uniform(0.72, 0.85));
                  }});
     c.push_back({"drop_block", 0.4 * block_w, [&] {
                    Path p = GraspBlock(aim(s), speed, rng, rng.Uniform(0.68, 0.8));
@@ -169,14 +207,15 @@ prim::Path Operator::Next(const Snapshot& s, Rng& rng, std::string* behaviour, c
                    p.insert(p.end(), place.begin(), place.end());
                    return p;
                  }});
-    c.push_back({"pull_from_shelf", in_shelf ? 2.0 : 0.0, [&] { return carry(DeskSpot(rng), GraspYaw(s), 0.98); }});
+    c.push_back({"pull_from_shelf", in_shelf ? 3.0 : 0.0, [&] { return carry(DeskSpot(rng), GraspYaw(s), 0.98); }});
     c.push_back({"push_in_shelf", in_shelf ? 0.4 : 0.0, [&] {
                    const double dx = (b.x() > -0.25 ? -1 : 1) * rng.Uniform(0.05, 0.12);
                    return PushBlock(aim(s), Eigen::Vector2d(dx > 0 ? 1 : -1, 0), std::abs(dx), speed, rng,
                                     kShelfZ + kBlockHalfShort + 0.002);
                  }});
-    c.push_back({"pick_from_drawer", in_drawer && drawer > 0.8 ? 3.0 : 0.0, [&] {
-                   return carry(rng.Bernoulli(0.7) ? DeskSpot(rng) : ShelfSpot(rng), GraspYaw(s), 0.98);
+    c.push_back({"pick_from_drawer", in_drawer && drawer > 0.8 ? 5.0 : 0.0, [&] {
+                   if (rng.Bernoulli(0.15)) return carry(ShelfSpot(rng), GraspYaw(s), 0.98);
+                   return carry(DeskSpot(rng), HalfTurn(GraspYaw(s) + rng.Uniform(-0.6, 0.6)), rng.Uniform(0.72, 0.82));
                  }});
     const bool elsewhere = !on_desk && !in_shelf && !in_drawer;
     c.push_back({"grab_anywhere", elsewhere ? 2.0 : 0.0, [&] {
@@ -184,7 +223,7 @@ prim::Path Operator::Next(const Snapshot& s, Rng& rng, std::string* behaviour, c
                    return carry(DeskSpot(rng), GraspYaw(s), 0.85);
                  }});
   }
-  c.push_back({"fidget", o_.fidget_probability * 10.0, [&] {
+  c.push_back({"fidget", o_.fidget_probability * 7.0, [&] {
                  Path p;
                  const int n = 1 + static_cast<int>(rng.Below(3));
                  for (int i = 0; i < n; ++i)
@@ -210,6 +249,27 @@ prim::Path Operator::Next(const Snapshot& s, Rng& rng, std::string* behaviour, c
   }
   if (behaviour) *behaviour = pick->name;
   Path p = jitter(pick->make());
+  // How play moves differently from the experts (docs/play.md): uneven pacing (every segment's
+  // duration scaled on its own), a detour on the way to the first waypoint, and hesitations.
+  for (auto& w : p) w.seconds *= rng.Uniform(0.8, 1.3);
+  if (rng.Bernoulli(0.5)) {
+    const Eigen::Vector3d from(s.obs[0], s.obs[1], s.obs[2]);
+    const Eigen::Vector3d to = p.front().position;
+    Eigen::Vector2d side(-(to - from).y(), (to - from).x());
+    if (side.norm() > 1e-6) side.normalize();
+    Eigen::Vector3d via = 0.5 * (from + to);
+    via.head<2>() += rng.Uniform(-0.08, 0.08) * side;
+    via.z() = std::max({via.z() + rng.Uniform(0.02, 0.1), from.z(), 0.70});
+    const double sec = p.front().seconds;
+    p.front().seconds = 0.6 * sec;
+    p.insert(p.begin(), robot::Waypoint{via, p.front().rpy, p.front().fingers, 0.6 * sec});
+  }
+  if (rng.Bernoulli(0.15)) {
+    const size_t k = rng.Below(p.size());
+    robot::Waypoint pause = p[k];
+    pause.seconds = rng.Uniform(0.2, 0.7);
+    p.insert(p.begin() + static_cast<long>(k) + 1, pause);
+  }
   // Finish clear of the scene, at a varying height, before the next goal.
   const robot::Waypoint& last = p.back();
   p.push_back({Eigen::Vector3d(last.position.x(), last.position.y(), std::max(last.position.z(), rng.Uniform(0.74, 0.9))),

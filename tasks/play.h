@@ -27,6 +27,7 @@ class PlayGenerator {
   std::deque<robot::Action> queue_;
   std::string behaviour_;
   Eigen::Vector3d block_at_start_ = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d block_rot_at_start_ = Eigen::Matrix3d::Identity();
   int64_t started_ = 0;
   int64_t retries_ = 0;
 };
