@@ -14,3 +14,8 @@ add_test(NAME render_data_layout_h5py
   COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_dataset_layout.py ${PG_RGB_LAYOUT})
 set_tests_properties(render_data_layout_h5py PROPERTIES FIXTURES_REQUIRED pg_rgb_layout
                      PASS_REGULAR_EXPRESSION "OK: play dataset, 1 episodes, 180 samples.*rgb 16 x 16")
+
+# Camera placement: block visibility in expert frames.
+pg_test(test_camera camera_test.cpp)
+target_link_libraries(test_camera PRIVATE pg_render pg_tasks)
+target_include_directories(test_camera PRIVATE ${PROJECT_SOURCE_DIR}/tests)
