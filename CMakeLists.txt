@@ -28,6 +28,8 @@ find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C CXX)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+find_package(Torch REQUIRED)              # libtorch-dev (learning/ only)
+find_package(nlohmann_json 3 REQUIRED)   # configs in learning/
 
 option(PG_BUILD_TESTS "Build the tests" ON)
 option(PG_BUILD_BENCHMARKS "Build the benchmarks" ON)
@@ -42,6 +44,7 @@ add_subdirectory(robot)     # arm IK, action and observation spaces, scripted mo
 add_subdirectory(tasks)     # the 18 tasks, samplers, experts, play operator
 add_subdirectory(dataset)   # HDF5 episode datasets and coverage (no Bullet)
 add_subdirectory(rollout)   # Env, Policy, episodes in parallel, recording and replay
+add_subdirectory(learning)  # LibTorch learner: Play-LMP, Play-GCBC, BC, Multitask BC (no Bullet)
 add_subdirectory(render)    # OSMesa renderer, camera, PNG / MP4
 add_subdirectory(apps)      # the command-line programs
 

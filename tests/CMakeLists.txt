@@ -38,3 +38,6 @@ endif()
 
 # Camera images in datasets: obs/rgb, pg-render, pg-collect --obs rgb.
 add_subdirectory(render_data)
+
+# The learner (LibTorch).
+add_subdirectory(learning)

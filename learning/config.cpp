@@ -1,0 +1,197 @@
+#include "learning/config.h"
+
+#include <fstream>
+#include <functional>
+#include <set>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "core/error.h"
+
+namespace pg::learning {
+
+const char* MethodName(Method m) {
+  switch (m) {
+    case Method::kLmp: return "lmp";
+    case Method::kGcbc: return "gcbc";
+    case Method::kBc: return "bc";
+    case Method::kMtbc: return "mtbc";
+  }
+  return "?";
+}
+const char* ObsName(ObsKind o) { return o == ObsKind::kState ? "state" : "rgb"; }
+
+Method MethodFromName(const std::string& s, const std::string& where) {
+  for (Method m : {Method::kLmp, Method::kGcbc, Method::kBc, Method::kMtbc})
+    if (s == MethodName(m)) return m;
+  Fail(where, "unknown method '" + s + "' (lmp, gcbc, bc, mtbc)");
+}
+ObsKind ObsFromName(const std::string& s, const std::string& where) {
+  if (s == "state") return ObsKind::kState;
+  if (s == "rgb") return ObsKind::kRgb;
+  Fail(where, "unknown observation kind '" + s + "' (state, rgb)");
+}
+bool UsesPlay(Method m) { return m == Method::kLmp || m == Method::kGcbc; }
+
+const CommonConfig& AnyConfig::common() const {
+  switch (method) {
+    case Method::kLmp: return lmp;
+    case Method::kGcbc: return gcbc;
+    case Method::kBc: return bc;
+    case Method::kMtbc: return mtbc;
+  }
+  return lmp;
+}
+CommonConfig& AnyConfig::common() { return const_cast<CommonConfig&>(static_cast<const AnyConfig*>(this)->common()); }
+
+namespace {
+
+// One list of keys per method, with their ranges: the reader, the writer and the validator all
+// walk it, so a key cannot be read without being checked.
+struct Field {
+  std::string key;
+  int* i = nullptr;
+  double* d = nullptr;
+  double lo, hi;
+};
+
+void CommonFields(CommonConfig& c, std::vector<Field>& f) {
+  auto I = [&](const char* k, int& v, double lo, double hi) { f.push_back({k, &v, nullptr, lo, hi}); };
+  auto D = [&](const char* k, double& v, double lo, double hi) { f.push_back({k, nullptr, &v, lo, hi}); };
+  I("kappa_low", c.kappa_low, 2, 1000);
+  I("kappa_high", c.kappa_high, 2, 1000);
+  I("batch", c.batch, 1, 4096);
+  D("lr", c.lr, 1e-7, 1.0);
+  D("adam_beta1", c.adam_beta1, 0.0, 0.999999);
+  D("adam_beta2", c.adam_beta2, 0.0, 0.999999);
+  D("adam_eps", c.adam_eps, 1e-12, 1.0);
+  D("grad_clip", c.grad_clip, 0.0, 1e6);
+  I("policy_hidden", c.policy_hidden, 1, 8192);
+  I("policy_layers", c.policy_layers, 1, 8);
+  I("mixtures", c.mixtures, 1, 64);
+  I("bins", c.bins, 2, 65536);
+  D("log_scale_min", c.log_scale_min, -20.0, 0.0);
+  I("image_embed", c.image_embed, 1, 4096);
+  I("replan_every", c.replan_every, 1, 100000);
+  I("log_every", c.log_every, 1, 1000000);
+  I("val_every", c.val_every, 0, 1000000);
+  I("val_batches", c.val_batches, 1, 1000);
+}
+
+std::vector<Field> Fields(AnyConfig& c) {
+  std::vector<Field> f;
+  CommonFields(c.common(), f);
+  if (c.method == Method::kLmp) {
+    auto& l = c.lmp;
+    f.push_back({"z_dim", &l.z_dim, nullptr, 1, 4096});
+    f.push_back({"encoder_hidden", &l.encoder_hidden, nullptr, 1, 8192});
+    f.push_back({"prior_hidden", &l.prior_hidden, nullptr, 1, 8192});
+    f.push_back({"prior_layers", &l.prior_layers, nullptr, 1, 8});
+    f.push_back({"beta", nullptr, &l.beta, 0.0, 1.0});
+  }
+  return f;
+}
+
+std::string Num(double x) {
+  std::ostringstream s;
+  s.precision(17);
+  s << x;
+  return s.str();
+}
+
+}  // namespace
+
+AnyConfig DefaultConfig(Method m) {
+  AnyConfig c;
+  c.method = m;
+  return c;
+}
+
+AnyConfig PaperConfig(Method m) {
+  AnyConfig c = DefaultConfig(m);
+  auto& k = c.common();
+  k.policy_hidden = 2048;
+  k.policy_layers = 2;
+  k.batch = 32;
+  k.lr = 1e-4;
+  if (m == Method::kLmp) {
+    c.lmp.encoder_hidden = 2048;
+    c.lmp.prior_hidden = 2048;
+    c.lmp.prior_layers = 4;
+    c.lmp.z_dim = 256;
+    c.lmp.beta = 0.001;
+  }
+  return c;
+}
+
+void ValidateConfig(const AnyConfig& config, const std::string& where) {
+  AnyConfig c = config;
+  for (const Field& f : Fields(c)) {
+    const double v = f.i ? *f.i : *f.d;
+    if (!(v >= f.lo && v <= f.hi))
+      Fail(where, "key '" + f.key + "': " + Num(v) + " is out of range [" + Num(f.lo) + ", " + Num(f.hi) + "]");
+  }
+  const CommonConfig& k = c.common();
+  if (k.kappa_high < k.kappa_low)
+    Fail(where, "key 'kappa_high': " + std::to_string(k.kappa_high) + " is below kappa_low " +
+                    std::to_string(k.kappa_low));
+  if (c.method == Method::kLmp && c.lmp.beta >= 1.0) Fail(where, "key 'beta': must be < 1");
+}
+
+AnyConfig ParseConfig(Method m, const std::string& text, const std::string& where) {
+  AnyConfig c = DefaultConfig(m);
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    std::string what = e.what();
+    for (char& ch : what)
+      if (ch == '\n') ch = ' ';
+    Fail(where, "not valid JSON: " + what);
+  }
+  if (!j.is_object()) Fail(where, "expected a JSON object of config keys");
+  std::vector<Field> fields = Fields(c);
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    const Field* f = nullptr;
+    for (const Field& x : fields)
+      if (x.key == it.key()) f = &x;
+    if (!f) Fail(where, "key '" + it.key() + "': unknown key for method " + MethodName(m));
+    const auto& v = it.value();
+    if (f->i) {
+      if (!v.is_number_integer()) Fail(where, "key '" + f->key + "': expected an integer");
+      const int64_t x = v.get<int64_t>();
+      if (x < f->lo || x > f->hi)
+        Fail(where, "key '" + f->key + "': " + std::to_string(x) + " is out of range [" + Num(f->lo) + ", " +
+                        Num(f->hi) + "]");
+      *f->i = static_cast<int>(x);
+    } else {
+      if (!v.is_number()) Fail(where, "key '" + f->key + "': expected a number");
+      *f->d = v.get<double>();
+    }
+  }
+  ValidateConfig(c, where);
+  return c;
+}
+
+AnyConfig ReadConfigFile(Method m, const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) Fail(path, "cannot read config file");
+  std::stringstream s;
+  s << in.rdbuf();
+  return ParseConfig(m, s.str(), path);
+}
+
+std::string ConfigJson(const AnyConfig& config) {
+  AnyConfig c = config;
+  nlohmann::ordered_json j;
+  for (const Field& f : Fields(c)) {
+    if (f.i)
+      j[f.key] = *f.i;
+    else
+      j[f.key] = *f.d;
+  }
+  return j.dump(2);
+}
+
+}  // namespace pg::learning

@@ -1,0 +1,176 @@
+#include "learning/data.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+
+#include "core/error.h"
+#include "core/hash.h"
+#include "dataset/dataset.h"
+#include "robot/spaces.h"
+
+namespace pg::learning {
+
+const std::vector<std::string>& TaskNames() {
+  static const std::vector<std::string> names = {
+      "grasp_lift",  "grasp_upright", "grasp_flat",  "open_sliding", "close_sliding",  "open_drawer",
+      "close_drawer", "sweep_object", "knock_object", "push_red",    "push_green",     "push_blue",
+      "rotate_left", "rotate_right",  "sweep_left",  "sweep_right",  "put_into_shelf", "pull_out_of_shelf"};
+  return names;
+}
+
+int TaskIndex(const std::string& name) {
+  const auto& n = TaskNames();
+  for (size_t i = 0; i < n.size(); ++i)
+    if (n[i] == name) return static_cast<int>(i);
+  return -1;
+}
+
+uint64_t FileHash(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) Fail(path, "cannot read");
+  Hasher h;
+  std::vector<char> buf(1 << 20);
+  while (in) {
+    in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
+    h.Bytes(buf.data(), static_cast<size_t>(in.gcount()));
+  }
+  return h.Digest();
+}
+
+namespace {
+
+EpisodeData Convert(const dataset::Episode& e, const std::string& where, bool rgb, int task) {
+  EpisodeData d;
+  d.name = e.name;
+  d.n = e.num_samples;
+  d.task = task;
+  d.state.resize(static_cast<size_t>(d.n) * kStateDim);
+  d.actions.resize(static_cast<size_t>(d.n) * kActionDim);
+  const auto& b = robot::Bounds();
+  for (int64_t t = 0; t < d.n; ++t) {
+    const auto s = rollout::StateVector(&e.obs_state[t * robot::kObsDim], &e.lights[t * robot::kLampCount]);
+    for (int k = 0; k < kStateDim; ++k) d.state[t * kStateDim + k] = static_cast<float>(s[k]);
+    for (int k = 0; k < kActionDim; ++k) {
+      const double a = std::clamp(e.actions[t * kActionDim + k], b.lo[k], b.hi[k]);
+      d.actions[t * kActionDim + k] = static_cast<float>(a);
+    }
+  }
+  if (rgb) {
+    if (!e.has_rgb()) Fail(where, "/data/" + e.name + "/obs/rgb: missing (--obs rgb needs images: run pg-render)");
+    d.rgb = e.rgb;
+    d.h = e.rgb_height;
+    d.w = e.rgb_width;
+  }
+  return d;
+}
+
+}  // namespace
+
+TrainData LoadTrainData(const std::string& path, Method method, ObsKind obs, int task) {
+  dataset::DatasetReader r(path);
+  TrainData td;
+  td.path = path;
+  td.kind = r.info().kind;
+  const std::string need = UsesPlay(method) ? "play" : "expert";
+  if (td.kind != need)
+    Fail(path, "dataset kind is '" + td.kind + "' but --method " + MethodName(method) + " needs " + std::string(need == "expert" ? "an " : "a ") + need +
+                   " dataset");
+  const bool rgb = obs == ObsKind::kRgb;
+  std::vector<std::string> train_names, val_names;
+  const auto& masks = r.masks();
+  if (masks.count("train")) {
+    train_names = masks.at("train");
+    if (masks.count("val")) val_names = masks.at("val");
+  } else {
+    train_names = r.episode_names();
+  }
+  auto load = [&](const std::vector<std::string>& names, std::vector<EpisodeData>& out) {
+    for (const auto& name : names) {
+      dataset::Episode e = r.Read(name);
+      int ti = -1;
+      if (!UsesPlay(method)) {
+        ti = TaskIndex(e.task);
+        if (ti < 0) Fail(path, "/data/" + name + ": unknown task '" + e.task + "'");
+        if (task >= 0 && ti != task) continue;
+      }
+      if (e.num_samples < 2) continue;  // a window needs a current state and a goal
+      out.push_back(Convert(e, path, rgb, ti));
+      if (rgb) {
+        if (td.h == 0) {
+          td.h = out.back().h;
+          td.w = out.back().w;
+        } else if (td.h != out.back().h || td.w != out.back().w) {
+          Fail(path, "/data/" + name + "/obs/rgb: image size differs from the other episodes'");
+        }
+      }
+    }
+  };
+  load(train_names, td.train);
+  load(val_names, td.val);
+  if (td.train.empty())
+    Fail(path, task >= 0 ? "no training demos of task '" + TaskNames()[task] + "'" : "no training episodes");
+  td.file_hash = FileHash(path);
+  return td;
+}
+
+Normalizer ComputeNormalizer(const std::vector<EpisodeData>& eps) {
+  std::vector<double> sum(kStateDim, 0.0), sq(kStateDim, 0.0);
+  int64_t n = 0;
+  for (const auto& e : eps) {
+    for (int64_t t = 0; t < e.n; ++t)
+      for (int k = 0; k < kStateDim; ++k) sum[k] += e.state[t * kStateDim + k];
+    n += e.n;
+  }
+  Normalizer z;
+  z.mean.resize(kStateDim);
+  z.std.resize(kStateDim);
+  for (int k = 0; k < kStateDim; ++k) z.mean[k] = static_cast<float>(sum[k] / std::max<int64_t>(n, 1));
+  for (const auto& e : eps)
+    for (int64_t t = 0; t < e.n; ++t)
+      for (int k = 0; k < kStateDim; ++k) {
+        const double d = e.state[t * kStateDim + k] - z.mean[k];
+        sq[k] += d * d;
+      }
+  for (int k = 0; k < kStateDim; ++k) {
+    const double s = std::sqrt(sq[k] / std::max<int64_t>(n, 1));
+    z.std[k] = s < 1e-6 ? 1.0f : static_cast<float>(s);
+  }
+  return z;
+}
+
+WindowSampler::WindowSampler(const std::vector<int64_t>& lengths, int lo, int hi)
+    : lengths_(lengths), lo_(lo), hi_(hi) {
+  for (int64_t n : lengths_) max_len_ = std::max(max_len_, n);
+}
+
+int WindowSampler::DrawKappa(Rng& rng) const {
+  const int k = lo_ + static_cast<int>(rng.Below(static_cast<uint64_t>(hi_ - lo_ + 1)));
+  return static_cast<int>(std::min<int64_t>(k, max_len_));
+}
+
+Window WindowSampler::Draw(Rng& rng, int kappa) const {
+  uint64_t total = 0;
+  for (int64_t n : lengths_)
+    if (n >= kappa) total += static_cast<uint64_t>(n - kappa + 1);
+  uint64_t r = rng.Below(total);
+  for (size_t e = 0; e < lengths_.size(); ++e) {
+    const int64_t n = lengths_[e];
+    if (n < kappa) continue;
+    const uint64_t starts = static_cast<uint64_t>(n - kappa + 1);
+    if (r < starts) return Window{static_cast<int>(e), static_cast<int64_t>(r), kappa};
+    r -= starts;
+  }
+  return Window{};  // unreachable: r < total
+}
+
+void LengthStats(const std::vector<EpisodeData>& eps, double* mean_s, double* std_s) {
+  double s = 0, q = 0;
+  for (const auto& e : eps) s += e.n / 30.0;
+  const double m = eps.empty() ? 0 : s / eps.size();
+  for (const auto& e : eps) q += (e.n / 30.0 - m) * (e.n / 30.0 - m);
+  *mean_s = m;
+  *std_s = eps.empty() ? 0 : std::sqrt(q / eps.size());
+}
+
+}  // namespace pg::learning

@@ -1,0 +1,134 @@
+#include "learning/model_io.h"
+
+#include <torch/script.h>
+
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "core/error.h"
+#include "core/files.h"
+#include "core/hash.h"
+#include "robot/spaces.h"
+
+namespace pg::learning {
+
+std::vector<char> ReadBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) Fail(path, "cannot read (missing?)");
+  return std::vector<char>((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+std::vector<char> PickleTensors(const std::vector<std::pair<std::string, torch::Tensor>>& named) {
+  c10::Dict<std::string, at::Tensor> d;
+  for (const auto& [k, v] : named) d.insert(k, v.detach().contiguous());
+  return torch::pickle_save(c10::IValue(d));
+}
+
+std::vector<std::pair<std::string, torch::Tensor>> UnpickleTensors(const std::vector<char>& bytes,
+                                                                   const std::string& where) {
+  std::vector<std::pair<std::string, torch::Tensor>> out;
+  try {
+    const c10::IValue v = torch::pickle_load(bytes);
+    if (!v.isGenericDict()) Fail(where, "not a dict of tensors");
+    for (const auto& kv : v.toGenericDict()) {
+      if (!kv.key().isString() || !kv.value().isTensor()) Fail(where, "not a dict of tensors");
+      out.emplace_back(kv.key().toStringRef(), kv.value().toTensor());
+    }
+  } catch (const c10::Error& e) {
+    std::string w = e.what_without_backtrace();
+    w = w.substr(0, w.find('\n'));
+    Fail(where, "unreadable tensor file: " + w);
+  }
+  return out;
+}
+
+void LoadInto(Net& net, const std::vector<std::pair<std::string, torch::Tensor>>& named, const std::string& prefix,
+              const std::string& where) {
+  torch::NoGradGuard ng;
+  std::map<std::string, torch::Tensor> m;
+  for (const auto& [k, v] : named)
+    if (k.rfind(prefix, 0) == 0) m[k.substr(prefix.size())] = v;
+  for (auto& [name, t] : net->NamedTensors()) {
+    auto it = m.find(name);
+    if (it == m.end()) Fail(where, "missing tensor '" + prefix + name + "'");
+    if (it->second.sizes() != t.sizes() || it->second.scalar_type() != t.scalar_type())
+      Fail(where, "tensor '" + prefix + name + "' has the wrong shape or type");
+    if (!torch::isfinite(it->second).all().item<bool>()) Fail(where, "tensor '" + prefix + name + "' is not finite");
+    t.copy_(it->second);
+  }
+}
+
+std::string SpecJson(const NetSpec& s, int task, const std::string& model_hash) {
+  nlohmann::ordered_json j;
+  j["format"] = "pg-learning-model-1";
+  j["method"] = MethodName(s.method());
+  j["obs"] = ObsName(s.obs);
+  j["img_h"] = s.img_h;
+  j["img_w"] = s.img_w;
+  j["task"] = task >= 0 ? nlohmann::ordered_json(TaskNames()[task]) : nlohmann::ordered_json(nullptr);
+  j["state_dim"] = kStateDim;
+  j["action_dim"] = kActionDim;
+  j["action_lo"] = std::vector<double>(robot::Bounds().lo.begin(), robot::Bounds().lo.end());
+  j["action_hi"] = std::vector<double>(robot::Bounds().hi.begin(), robot::Bounds().hi.end());
+  j["norm_mean"] = s.norm.mean;
+  j["norm_std"] = s.norm.std;
+  j["config"] = nlohmann::ordered_json::parse(ConfigJson(s.config));
+  j["model_hash"] = model_hash;
+  return j.dump(2) + "\n";
+}
+
+NetSpec SpecFromJson(const std::string& text, const std::string& where, int* task, std::string* model_hash) {
+  NetSpec s;
+  try {
+    const auto j = nlohmann::json::parse(text);
+    if (j.value("format", "") != "pg-learning-model-1") Fail(where, "key 'format': not a pg-learning-model-1 file");
+    const Method m = MethodFromName(j.at("method").get<std::string>(), where + ": key 'method'");
+    s.obs = ObsFromName(j.at("obs").get<std::string>(), where + ": key 'obs'");
+    s.img_h = j.at("img_h").get<int>();
+    s.img_w = j.at("img_w").get<int>();
+    s.norm.mean = j.at("norm_mean").get<std::vector<float>>();
+    s.norm.std = j.at("norm_std").get<std::vector<float>>();
+    if (s.norm.mean.size() != kStateDim || s.norm.std.size() != kStateDim)
+      Fail(where, "key 'norm_mean'/'norm_std': expected " + std::to_string(kStateDim) + " values");
+    for (float v : s.norm.std)
+      if (!(v > 0) || !std::isfinite(v)) Fail(where, "key 'norm_std': values must be finite and > 0");
+    s.config = ParseConfig(m, j.at("config").dump(), where + ": config");
+    const int t = j.at("task").is_null() ? -1 : TaskIndex(j.at("task").get<std::string>());
+    if (!j.at("task").is_null() && t < 0) Fail(where, "key 'task': unknown task");
+    if (task) *task = t;
+    if (model_hash) *model_hash = j.at("model_hash").get<std::string>();
+  } catch (const nlohmann::json::exception& e) {
+    std::string w = e.what();
+    for (char& c : w)
+      if (c == '\n') c = ' ';
+    Fail(where, w);
+  }
+  return s;
+}
+
+void SaveModel(const std::string& dir, Net& net, int task) {
+  const std::vector<char> bytes = PickleTensors(net->NamedTensors());
+  Hasher h;
+  h.Bytes(bytes.data(), bytes.size());
+  WriteFileAtomic(dir + "/model.pt", std::string(bytes.begin(), bytes.end()));
+  WriteFileAtomic(dir + "/model.json", SpecJson(net->spec(), task, HexDigest(h.Digest())));
+}
+
+Net LoadModel(const std::string& dir, int* task) {
+  const std::string jp = dir + "/model.json", mp = dir + "/model.pt";
+  const std::vector<char> jb = ReadBytes(jp);
+  std::string want;
+  NetSpec spec = SpecFromJson(std::string(jb.begin(), jb.end()), jp, task, &want);
+  const std::vector<char> bytes = ReadBytes(mp);
+  Hasher h;
+  h.Bytes(bytes.data(), bytes.size());
+  if (HexDigest(h.Digest()) != want)
+    Fail(mp, "truncated or corrupted (its hash differs from model.json's model_hash)");
+  Net net(spec);
+  LoadInto(net, UnpickleTensors(bytes, mp), "", mp);
+  net->eval();
+  return net;
+}
+
+}  // namespace pg::learning

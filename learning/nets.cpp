@@ -1,0 +1,230 @@
+#include "learning/nets.h"
+
+#include <cmath>
+#include <cstring>
+
+#include "core/error.h"
+#include "robot/spaces.h"
+
+namespace pg::learning {
+
+namespace F = torch::nn::functional;
+
+int NetSpec::feat_dim() const {
+  return obs == ObsKind::kState ? kStateDim : config.common().image_embed + kProprioDim;
+}
+int NetSpec::goal_dim() const {
+  if (!UsesPlay(method())) return 0;
+  return obs == ObsKind::kState ? kStateDim : config.common().image_embed;
+}
+int NetSpec::policy_in() const {
+  int n = feat_dim() + goal_dim();
+  if (method() == Method::kLmp) n += config.lmp.z_dim;
+  if (method() == Method::kMtbc) n += kNumTasks;
+  return n;
+}
+
+namespace {
+int ConvOut(int n, int k, int s) { return (n - k) / s + 1; }
+}  // namespace
+
+NetImpl::NetImpl(const NetSpec& spec) : spec_(spec) {
+  const CommonConfig& c = spec.config.common();
+  if (spec.obs == ObsKind::kRgb) {
+    const int h = ConvOut(ConvOut(ConvOut(spec.img_h, 8, 4), 4, 2), 3, 1);
+    const int w = ConvOut(ConvOut(ConvOut(spec.img_w, 8, 4), 4, 2), 3, 1);
+    if (h < 1 || w < 1)
+      Fail("obs/rgb", "images of " + std::to_string(spec.img_h) + "x" + std::to_string(spec.img_w) +
+                          " are too small for the conv encoder (need at least 36x36)");
+    conv1 = register_module("conv1", torch::nn::Conv2d(torch::nn::Conv2dOptions(3, 32, 8).stride(4)));
+    conv2 = register_module("conv2", torch::nn::Conv2d(torch::nn::Conv2dOptions(32, 64, 4).stride(2)));
+    conv3 = register_module("conv3", torch::nn::Conv2d(torch::nn::Conv2dOptions(64, 64, 3).stride(1)));
+    vis_fc1 = register_module("vis_fc1", torch::nn::Linear(128, 256));
+    vis_fc2 = register_module("vis_fc2", torch::nn::Linear(256, c.image_embed));
+  }
+  const int fd = spec.feat_dim();
+  if (spec.method() == Method::kLmp) {
+    const auto& l = spec.config.lmp;
+    recog_rnn = register_module(
+        "recog_rnn",
+        torch::nn::GRU(torch::nn::GRUOptions(fd, l.encoder_hidden).batch_first(true).bidirectional(true)));
+    recog_out = register_module("recog_out", torch::nn::Linear(2 * l.encoder_hidden, 2 * l.z_dim));
+    prior = register_module("prior", torch::nn::ModuleList());
+    int in = fd + spec.goal_dim();
+    for (int i = 0; i < l.prior_layers; ++i) {
+      prior->push_back(torch::nn::Linear(in, l.prior_hidden));
+      in = l.prior_hidden;
+    }
+    prior->push_back(torch::nn::Linear(in, 2 * l.z_dim));
+  }
+  policy_rnn = register_module(
+      "policy_rnn",
+      torch::nn::GRU(torch::nn::GRUOptions(spec.policy_in(), c.policy_hidden).num_layers(c.policy_layers).batch_first(true)));
+  policy_out = register_module("policy_out", torch::nn::Linear(c.policy_hidden, kActionDim * 3 * c.mixtures));
+  norm_mean = register_buffer("norm_mean", torch::from_blob(const_cast<float*>(spec.norm.mean.data()), {kStateDim}).clone());
+  norm_std = register_buffer("norm_std", torch::from_blob(const_cast<float*>(spec.norm.std.data()), {kStateDim}).clone());
+}
+
+void NetImpl::Init(Rng& rng) {
+  torch::NoGradGuard ng;
+  double last_bound = 0.1;
+  for (auto& kv : named_parameters(true)) {
+    const std::string& name = kv.key();
+    torch::Tensor p = kv.value();
+    double bound;
+    const bool rnn = name.find("_rnn.") != std::string::npos;
+    if (rnn) {
+      bound = 1.0 / std::sqrt(static_cast<double>(p.size(0) / 3));
+    } else if (p.dim() >= 2) {
+      bound = 1.0 / std::sqrt(static_cast<double>(p.numel() / p.size(0)));
+      last_bound = bound;
+    } else {
+      bound = last_bound;  // a bias follows its weight
+    }
+    std::vector<float> v(static_cast<size_t>(p.numel()));
+    for (auto& x : v) x = static_cast<float>(rng.Uniform(-bound, bound));
+    p.copy_(torch::from_blob(v.data(), p.sizes()));
+  }
+}
+
+torch::Tensor NetImpl::Features(const torch::Tensor& states, const torch::Tensor& images) {
+  const torch::Tensor z = (states - norm_mean) / norm_std;
+  if (spec_.obs == ObsKind::kState) return z;
+  const int64_t B = images.size(0), T = images.size(1);
+  torch::Tensor x = images.reshape({B * T, images.size(2), images.size(3), 3}).permute({0, 3, 1, 2}).to(torch::kFloat32) / 255.0;
+  x = torch::relu(conv1(x));
+  x = torch::relu(conv2(x));
+  x = conv3(x);  // [N, 64, h, w]
+  // Spatial softmax: each channel's expected (x, y) image position.
+  const int64_t N = x.size(0), C = x.size(1), h = x.size(2), w = x.size(3);
+  const torch::Tensor att = torch::softmax(x.reshape({N, C, h * w}), -1).reshape({N, C, h, w});
+  const torch::Tensor ys = torch::linspace(-1.0, 1.0, h).view({1, 1, h, 1});
+  const torch::Tensor xs = torch::linspace(-1.0, 1.0, w).view({1, 1, 1, w});
+  const torch::Tensor kp = torch::cat({(att * xs).sum({2, 3}), (att * ys).sum({2, 3})}, 1);  // [N, 128]
+  torch::Tensor e = vis_fc2(torch::relu(vis_fc1(kp))).reshape({B, T, -1});
+  return torch::cat({e, z.slice(-1, 0, kProprioDim)}, -1);
+}
+
+torch::Tensor NetImpl::Goal(const torch::Tensor& feat_last) {
+  if (spec_.obs == ObsKind::kState) return feat_last;
+  return feat_last.slice(-1, 0, spec_.config.common().image_embed);
+}
+
+void NetImpl::Recognize(const torch::Tensor& feats, torch::Tensor* mu, torch::Tensor* logvar) {
+  const int H = spec_.config.lmp.encoder_hidden;
+  const torch::Tensor out = std::get<0>(recog_rnn->forward(feats));  // [B, T, 2H]
+  const int64_t T = out.size(1);
+  // Forward direction's last output and backward direction's first: each has read the whole window.
+  const torch::Tensor h = torch::cat({out.select(1, T - 1).slice(-1, 0, H), out.select(1, 0).slice(-1, H, 2 * H)}, -1);
+  const auto ml = recog_out(h).chunk(2, -1);
+  *mu = ml[0];
+  *logvar = ml[1];
+}
+
+void NetImpl::Propose(const torch::Tensor& feat0, const torch::Tensor& goal, torch::Tensor* mu, torch::Tensor* logvar) {
+  torch::Tensor x = torch::cat({feat0, goal}, -1);
+  const size_t n = prior->size();
+  for (size_t i = 0; i < n; ++i) {
+    x = prior[i]->as<torch::nn::Linear>()->forward(x);
+    if (i + 1 < n) x = torch::relu(x);
+  }
+  const auto ml = x.chunk(2, -1);
+  *mu = ml[0];
+  *logvar = ml[1];
+}
+
+torch::Tensor NetImpl::PolicyInput(const torch::Tensor& feats, const torch::Tensor& goal, const torch::Tensor& z,
+                                   const torch::Tensor& task) {
+  const int64_t B = feats.size(0), T = feats.size(1);
+  std::vector<torch::Tensor> parts{feats};
+  if (goal.defined()) parts.push_back(goal.unsqueeze(1).expand({B, T, goal.size(-1)}));
+  if (z.defined()) parts.push_back(z.unsqueeze(1).expand({B, T, z.size(-1)}));
+  if (task.defined()) {
+    const torch::Tensor oh = F::one_hot(task, kNumTasks).to(torch::kFloat32);
+    parts.push_back(oh.unsqueeze(1).expand({B, T, kNumTasks}));
+  }
+  return torch::cat(parts, -1);
+}
+
+Modl NetImpl::Policy(const torch::Tensor& input, const torch::Tensor& h, torch::Tensor* h_out) {
+  auto r = h.defined() ? policy_rnn->forward(input, h) : policy_rnn->forward(input);
+  if (h_out) *h_out = std::get<1>(r);
+  const int K = spec_.config.common().mixtures;
+  torch::Tensor o = policy_out(std::get<0>(r));
+  std::vector<int64_t> shape(o.sizes().begin(), o.sizes().end() - 1);
+  shape.push_back(kActionDim);
+  shape.push_back(3 * K);
+  o = o.view(shape);
+  const auto p = o.chunk(3, -1);
+  return Modl{p[0], p[1], p[2]};
+}
+
+Losses NetImpl::Loss(const Batch& b, const torch::Tensor& eps) {
+  const CommonConfig& c = spec_.config.common();
+  const int64_t T = b.states.size(1);
+  const torch::Tensor feats = Features(b.states, b.images);
+  const torch::Tensor steps = feats.slice(1, 0, T - 1);
+  torch::Tensor goal, z, task;
+  Losses L;
+  L.kl = torch::zeros({});
+  if (UsesPlay(spec_.method())) goal = Goal(feats.select(1, T - 1));
+  if (spec_.method() == Method::kLmp) {
+    torch::Tensor mq, lq, mp, lp;
+    Recognize(feats, &mq, &lq);
+    Propose(feats.select(1, 0), goal, &mp, &lp);
+    z = mq + torch::exp(0.5 * lq) * eps;
+    L.kl = GaussianKl(mq, lq, mp, lp).mean();
+  }
+  if (spec_.method() == Method::kMtbc) task = b.task;
+  const Modl m = Policy(PolicyInput(steps, goal, z, task), torch::Tensor(), nullptr);
+  L.nll = -ModlLogProb(m, b.actions.slice(1, 0, T - 1), c.bins, c.log_scale_min).sum(-1).mean();
+  L.total = spec_.method() == Method::kLmp ? L.nll + spec_.config.lmp.beta * L.kl : L.nll;
+  return L;
+}
+
+std::vector<std::pair<std::string, torch::Tensor>> NetImpl::NamedTensors() {
+  std::vector<std::pair<std::string, torch::Tensor>> v;
+  for (auto& kv : named_parameters(true)) v.emplace_back(kv.key(), kv.value());
+  for (auto& kv : named_buffers(true)) v.emplace_back(kv.key(), kv.value());
+  return v;
+}
+
+torch::Tensor NormalizeActions(const torch::Tensor& a) {
+  const auto& b = robot::Bounds();
+  std::vector<float> lo(b.lo.begin(), b.lo.end()), hi(b.hi.begin(), b.hi.end());
+  const torch::Tensor l = torch::from_blob(lo.data(), {kActionDim}).clone();
+  const torch::Tensor h = torch::from_blob(hi.data(), {kActionDim}).clone();
+  return (2.0 * (a - l) / (h - l) - 1.0).clamp(-1.0, 1.0);
+}
+
+void DenormalizeAction(const double* x, double* a) {
+  const auto& b = robot::Bounds();
+  for (int k = 0; k < kActionDim; ++k) a[k] = b.lo[k] + (x[k] + 1.0) * 0.5 * (b.hi[k] - b.lo[k]);
+}
+
+Batch MakeBatch(const std::vector<EpisodeData>& eps, const std::vector<Window>& ws, bool with_task) {
+  const int64_t B = static_cast<int64_t>(ws.size()), T = ws.front().length;
+  Batch b;
+  b.states = torch::empty({B, T, kStateDim});
+  torch::Tensor acts = torch::empty({B, T, kActionDim});
+  float* s = b.states.data_ptr<float>();
+  float* a = acts.data_ptr<float>();
+  const EpisodeData& e0 = eps[ws[0].episode];
+  const bool rgb = !e0.rgb.empty();
+  if (rgb) b.images = torch::empty({B, T, e0.h, e0.w, 3}, torch::kUInt8);
+  const size_t img = static_cast<size_t>(e0.h) * e0.w * 3;
+  std::vector<int64_t> tasks(B);
+  for (int64_t i = 0; i < B; ++i) {
+    const EpisodeData& e = eps[ws[i].episode];
+    std::memcpy(s + i * T * kStateDim, &e.state[ws[i].start * kStateDim], sizeof(float) * T * kStateDim);
+    std::memcpy(a + i * T * kActionDim, &e.actions[ws[i].start * kActionDim], sizeof(float) * T * kActionDim);
+    if (rgb)
+      std::memcpy(b.images.data_ptr<uint8_t>() + i * T * img, &e.rgb[ws[i].start * img], img * T);
+    tasks[i] = e.task;
+  }
+  b.actions = NormalizeActions(acts);
+  if (with_task) b.task = torch::from_blob(tasks.data(), {B}, torch::kInt64).clone();
+  return b;
+}
+
+}  // namespace pg::learning

@@ -1,0 +1,92 @@
+// The networks (internal to learning/: includes torch). One module holds every part a method uses:
+//   perception  Phi: state -> (state - mean) / std; rgb -> [conv embedding, standardised proprio]
+//   recognition (lmp)  bidirectional GRU over Phi(window) -> diagonal Gaussian over z
+//   proposal    (lmp)  MLP on (Phi(s_c), goal) -> diagonal Gaussian over z
+//   policy             GRU on [Phi(s_t), goal (lmp, gcbc), z (lmp), one-hot task (mtbc)]
+//                      -> per action dimension a mixture of discretized logistics
+// Parameter names (a documented layout Python mirrors, benchmarks/pg_models.py):
+//   conv1-3, vis_fc1, vis_fc2 (rgb), recog_rnn, recog_out, prior.<i> (lmp), policy_rnn, policy_out;
+//   buffers norm_mean, norm_std (22).
+#pragma once
+
+#include <torch/torch.h>
+
+#include <string>
+#include <vector>
+
+#include "core/rng.h"
+#include "learning/config.h"
+#include "learning/data.h"
+#include "learning/modl.h"
+
+namespace pg::learning {
+
+struct NetSpec {
+  AnyConfig config;
+  ObsKind obs = ObsKind::kState;
+  int img_h = 0, img_w = 0;
+  Normalizer norm;
+  Method method() const { return config.method; }
+  int feat_dim() const;    // Phi(s) size
+  int goal_dim() const;    // 0 for bc, mtbc
+  int policy_in() const;
+};
+
+// A training batch: B windows of T steps.
+struct Batch {
+  torch::Tensor states;   // [B, T, 22] float, raw
+  torch::Tensor images;   // [B, T, H, W, 3] uint8 (rgb) or undefined
+  torch::Tensor actions;  // [B, T, 8] float in [-1, 1] (bounds mapped)
+  torch::Tensor task;     // [B] int64 (mtbc) or undefined
+};
+
+struct Losses {
+  torch::Tensor total, nll, kl;  // scalars; kl = 0 without z
+};
+
+class NetImpl : public torch::nn::Module {
+ public:
+  explicit NetImpl(const NetSpec& spec);
+  const NetSpec& spec() const { return spec_; }
+
+  // Fills every parameter from `rng` (PyTorch's default ranges: U(+-1/sqrt(fan_in)), GRU
+  // U(+-1/sqrt(hidden))), so weights depend on the seed alone.
+  void Init(Rng& rng);
+
+  torch::Tensor Features(const torch::Tensor& states, const torch::Tensor& images);  // [B, T, F]
+  torch::Tensor Goal(const torch::Tensor& feat_last);                                // [B, G]
+  void Recognize(const torch::Tensor& feats, torch::Tensor* mu, torch::Tensor* logvar);
+  void Propose(const torch::Tensor& feat0, const torch::Tensor& goal, torch::Tensor* mu, torch::Tensor* logvar);
+  // [B, T, P] from per-step features and per-window extras (each may be undefined).
+  torch::Tensor PolicyInput(const torch::Tensor& feats, const torch::Tensor& goal, const torch::Tensor& z,
+                            const torch::Tensor& task);
+  // GRU over the input from hidden state h (undefined = zeros); returns the MODL and sets *h_out.
+  Modl Policy(const torch::Tensor& input, const torch::Tensor& h, torch::Tensor* h_out);
+
+  // eps: [B, z_dim] standard normal noise (lmp) for the reparameterised sample.
+  Losses Loss(const Batch& b, const torch::Tensor& eps);
+
+  // Named tensors (parameters then buffers) in registration order: the model file's layout.
+  std::vector<std::pair<std::string, torch::Tensor>> NamedTensors();
+
+ private:
+  NetSpec spec_;
+  torch::nn::Conv2d conv1{nullptr}, conv2{nullptr}, conv3{nullptr};
+  torch::nn::Linear vis_fc1{nullptr}, vis_fc2{nullptr};
+  torch::nn::GRU recog_rnn{nullptr};
+  torch::nn::Linear recog_out{nullptr};
+  torch::nn::ModuleList prior{nullptr};
+  torch::nn::GRU policy_rnn{nullptr};
+  torch::nn::Linear policy_out{nullptr};
+  torch::Tensor norm_mean, norm_std;
+};
+TORCH_MODULE(Net);
+
+// Actions <-> [-1, 1] with robot::Bounds().
+torch::Tensor NormalizeActions(const torch::Tensor& a);
+void DenormalizeAction(const double* x, double* a);
+
+// A batch of windows from episodes (images copied when the episodes have them).
+Batch MakeBatch(const std::vector<EpisodeData>& eps, const std::vector<Window>& windows, bool with_task);
+
+}  // namespace pg::learning

@@ -1,0 +1,144 @@
+#include "learning/policies.h"
+
+#include <torch/torch.h>
+
+#include <filesystem>
+#include <map>
+
+#include "core/error.h"
+#include "learning/model_io.h"
+#include "learning/nets.h"
+
+namespace pg::learning {
+
+namespace {
+
+// Features of one observation: [1, 1, F].
+torch::Tensor ObsFeatures(Net& net, const rollout::Observation& o) {
+  const auto s = rollout::StateVector(o);
+  std::vector<float> v(s.begin(), s.end());
+  const torch::Tensor st = torch::from_blob(v.data(), {1, 1, kStateDim}).clone();
+  torch::Tensor img;
+  const NetSpec& spec = net->spec();
+  if (spec.obs == ObsKind::kRgb) {
+    if (o.rgb_height != spec.img_h || o.rgb_width != spec.img_w ||
+        o.rgb.size() != static_cast<size_t>(spec.img_h) * spec.img_w * 3)
+      Fail("policy " + std::string(MethodName(spec.method())),
+           "needs a " + std::to_string(spec.img_h) + "x" + std::to_string(spec.img_w) + " camera image in the observation");
+    img = torch::from_blob(const_cast<uint8_t*>(o.rgb.data()), {1, 1, spec.img_h, spec.img_w, 3}, torch::kUInt8).clone();
+  }
+  return net->Features(st, img);
+}
+
+class NetPolicy : public rollout::Policy {
+ public:
+  NetPolicy(std::map<int, Net> nets, PolicyOptions opt) : nets_(std::move(nets)), opt_(opt) {}
+
+  void Reset(const rollout::Goal& goal, uint64_t seed) override {
+    torch::InferenceMode im;
+    rng_ = Rng(seed);
+    goal_ = rollout::Goal();
+    task_ = torch::Tensor();
+    goal_emb_ = torch::Tensor();
+    h_ = torch::Tensor();
+    t_ = 0;
+    const Method m = nets_.begin()->second->spec().method();
+    if (m == Method::kBc) {
+      auto it = nets_.find(goal.task);
+      if (it == nets_.end()) Fail("policy bc", "no model for task " + std::to_string(goal.task));
+      net_ = it->second;
+    } else {
+      net_ = nets_.begin()->second;
+    }
+    if (m == Method::kMtbc) {
+      if (goal.task < 0 || goal.task >= kNumTasks) Fail("policy mtbc", "the goal needs a task id (0..17)");
+      task_ = torch::tensor({static_cast<int64_t>(goal.task)}, torch::kInt64);
+    }
+    if (UsesPlay(m)) {
+      if (!goal.has_obs) Fail(std::string("policy ") + MethodName(m), "the goal needs an observation");
+      goal_emb_ = net_->Goal(ObsFeatures(net_, goal.obs).select(1, 0));
+    }
+    replan_ = opt_.replan_every > 0 ? opt_.replan_every : net_->spec().config.common().replan_every;
+  }
+
+  robot::Action Act(const rollout::Observation& obs) override {
+    torch::InferenceMode im;
+    const NetSpec& spec = net_->spec();
+    const CommonConfig& c = spec.config.common();
+    const torch::Tensor f = ObsFeatures(net_, obs);
+    if (t_ % replan_ == 0) {
+      h_ = torch::Tensor();
+      if (spec.method() == Method::kLmp) {
+        torch::Tensor mu, lv;
+        net_->Propose(f.select(1, 0), goal_emb_, &mu, &lv);
+        if (opt_.plan_mean) {
+          z_ = mu;
+        } else {
+          const int64_t Z = mu.size(-1);
+          std::vector<float> e(static_cast<size_t>(Z));
+          for (auto& x : e) x = static_cast<float>(rng_.Normal());
+          z_ = mu + torch::exp(0.5 * lv) * torch::from_blob(e.data(), {1, Z}).clone();
+        }
+      }
+    }
+    ++t_;
+    const torch::Tensor in = net_->PolicyInput(f, goal_emb_, spec.method() == Method::kLmp ? z_ : torch::Tensor(), task_);
+    torch::Tensor h;
+    Modl m = net_->Policy(in, h_, &h);
+    h_ = h;
+    Modl one{m.logits.reshape({kActionDim, -1}), m.means.reshape({kActionDim, -1}), m.log_scales.reshape({kActionDim, -1})};
+    double x[kActionDim];
+    ModlSample(one, c.bins, c.log_scale_min, rng_, opt_.action_mode, x);
+    robot::Action a;
+    DenormalizeAction(x, a.data());
+    return a;
+  }
+
+  std::string name() const override { return MethodName(nets_.begin()->second->spec().method()); }
+
+ private:
+  std::map<int, Net> nets_;
+  PolicyOptions opt_;
+  Net net_{nullptr};
+  Rng rng_;
+  rollout::Goal goal_;
+  torch::Tensor task_, goal_emb_, h_, z_;
+  int64_t t_ = 0;
+  int replan_ = 32;
+};
+
+class Factory : public rollout::PolicyFactory {
+ public:
+  Factory(std::map<int, Net> nets, PolicyOptions opt) : nets_(std::move(nets)), opt_(opt) {}
+  std::unique_ptr<rollout::Policy> Make() const override { return std::make_unique<NetPolicy>(nets_, opt_); }
+
+ private:
+  std::map<int, Net> nets_;
+  PolicyOptions opt_;
+};
+
+}  // namespace
+
+std::unique_ptr<rollout::PolicyFactory> LoadPolicies(const std::string& dir, const PolicyOptions& opt) {
+  namespace fs = std::filesystem;
+  if (opt.threads > 0) torch::set_num_threads(opt.threads);
+  std::map<int, Net> nets;
+  if (fs::exists(dir + "/model.json")) {
+    int task = -1;
+    Net n = LoadModel(dir, &task);
+    nets.emplace(n->spec().method() == Method::kBc ? task : -1, n);
+  } else {
+    for (int t = 0; t < kNumTasks; ++t) {
+      const std::string d = dir + "/" + TaskNames()[t];
+      if (!fs::exists(d + "/model.json")) continue;
+      int task = -1;
+      Net n = LoadModel(d, &task);
+      if (n->spec().method() != Method::kBc || task != t) Fail(d + "/model.json", "not the bc model of " + TaskNames()[t]);
+      nets.emplace(t, n);
+    }
+    if (nets.empty()) Fail(dir, "no model.json here (nor bc task subdirectories): not a pg-train run directory");
+  }
+  return std::make_unique<Factory>(std::move(nets), opt);
+}
+
+}  // namespace pg::learning

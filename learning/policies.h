@@ -1,0 +1,30 @@
+// Trained models as rollout::Policy objects (no torch in this header).
+//   lmp   Reset(goal, seed): the goal observation is encoded once; every replan_every steps
+//         (default 32, the paper's kappa) the recurrent state is cleared and a plan z is drawn
+//         from the proposal p(z | s_t, s_g) (or its mean with plan_mean).
+//   gcbc  the same without z.  bc: the model of goal.task (a bc run directory holds all 18).
+//   mtbc  the task id as input.
+// Actions are drawn from the mixture of discretized logistics (or its mode with action_mode), then
+// mapped from the bin back to robot::Bounds(). All randomness comes from Reset's seed.
+// Torch's intra-op thread count is global: LoadPolicies sets it when `threads` > 0.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "rollout/policy.h"
+
+namespace pg::learning {
+
+struct PolicyOptions {
+  bool plan_mean = false;    // lmp: the proposal's mean instead of a sample
+  bool action_mode = false;  // the most probable component's mean instead of a sample
+  int replan_every = 0;      // 0 = the model's config (32 by default)
+  int threads = 0;           // > 0: torch::set_num_threads
+};
+
+// `dir` is a run directory of pg-train (or a bc task's subdirectory). Throws a one-line pg::Error
+// on missing or damaged files.
+std::unique_ptr<rollout::PolicyFactory> LoadPolicies(const std::string& dir, const PolicyOptions& options = {});
+
+}  // namespace pg::learning

@@ -1,0 +1,423 @@
+#include "learning/train.h"
+
+#include <torch/torch.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "core/build_info.h"
+#include "core/error.h"
+#include "core/files.h"
+#include "core/hash.h"
+#include "learning/curve.h"
+#include "learning/data.h"
+#include "learning/model_io.h"
+#include "learning/nets.h"
+
+namespace pg::learning {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Adam written out (same update as torch.optim.Adam) so that its state is plain tensors we save.
+struct Adam {
+  std::vector<std::string> names;
+  std::vector<torch::Tensor> params, m, v;
+  int64_t t = 0;
+  double lr, b1, b2, eps;
+
+  Adam(Net& net, const CommonConfig& c) : lr(c.lr), b1(c.adam_beta1), b2(c.adam_beta2), eps(c.adam_eps) {
+    for (auto& kv : net->named_parameters(true)) {
+      names.push_back(kv.key());
+      params.push_back(kv.value());
+      m.push_back(torch::zeros_like(kv.value()));
+      v.push_back(torch::zeros_like(kv.value()));
+    }
+  }
+  void Step() {
+    torch::NoGradGuard ng;
+    ++t;
+    const double bc1 = 1.0 - std::pow(b1, static_cast<double>(t));
+    const double bc2 = 1.0 - std::pow(b2, static_cast<double>(t));
+    for (size_t i = 0; i < params.size(); ++i) {
+      const torch::Tensor& g = params[i].grad();
+      if (!g.defined()) continue;
+      m[i].mul_(b1).add_(g, 1.0 - b1);
+      v[i].mul_(b2).addcmul_(g, g, 1.0 - b2);
+      const torch::Tensor denom = (v[i].sqrt() / std::sqrt(bc2)).add_(eps);
+      params[i].addcdiv_(m[i], denom, -lr / bc1);
+    }
+  }
+};
+
+double ClipGradNorm(Adam& opt, double max_norm) {
+  torch::NoGradGuard ng;
+  double sq = 0;
+  for (auto& p : opt.params)
+    if (p.grad().defined()) sq += p.grad().pow(2).sum().item<double>();
+  const double norm = std::sqrt(sq);
+  if (max_norm > 0 && norm > max_norm) {
+    const double s = max_norm / (norm + 1e-6);
+    for (auto& p : opt.params)
+      if (p.grad().defined()) p.grad().mul_(s);
+  }
+  return norm;
+}
+
+torch::Tensor Noise(Rng& rng, int64_t b, int64_t z) {
+  std::vector<float> v(static_cast<size_t>(b * z));
+  for (auto& x : v) x = static_cast<float>(rng.Normal());
+  return torch::from_blob(v.data(), {b, z}).clone();
+}
+
+struct Drawn {
+  Batch batch;
+  torch::Tensor eps;
+};
+
+Drawn Draw(const std::vector<EpisodeData>& eps, const WindowSampler& ws, Rng& rng, const NetSpec& spec) {
+  const CommonConfig& c = spec.config.common();
+  const int kappa = ws.DrawKappa(rng);
+  std::vector<Window> w(static_cast<size_t>(c.batch));
+  for (auto& x : w) x = ws.Draw(rng, kappa);
+  Drawn d;
+  d.batch = MakeBatch(eps, w, spec.method() == Method::kMtbc);
+  if (spec.method() == Method::kLmp) d.eps = Noise(rng, c.batch, spec.config.lmp.z_dim);
+  return d;
+}
+
+std::vector<int64_t> Lengths(const std::vector<EpisodeData>& eps) {
+  std::vector<int64_t> n;
+  for (const auto& e : eps) n.push_back(e.n);
+  return n;
+}
+
+// --- checkpoints: "PGCKPT1 <16 hex hash of the payload>\n" + pickled dict ---------------------
+const char kMagic[] = "PGCKPT1 ";
+
+void WriteCheckpoint(const std::string& path, Net& net, const Adam& opt, int64_t step, const Rng& rng,
+                     double seconds, const std::string& metrics) {
+  std::vector<std::pair<std::string, torch::Tensor>> t;
+  for (auto& [k, v] : net->NamedTensors()) t.emplace_back("net/" + k, v);
+  for (size_t i = 0; i < opt.names.size(); ++i) {
+    t.emplace_back("adam_m/" + opt.names[i], opt.m[i]);
+    t.emplace_back("adam_v/" + opt.names[i], opt.v[i]);
+  }
+  int64_t w[4];
+  std::memcpy(w, rng.words().data(), sizeof w);
+  t.emplace_back("meta/step", torch::tensor({step}, torch::kInt64));
+  t.emplace_back("meta/adam_t", torch::tensor({opt.t}, torch::kInt64));
+  t.emplace_back("meta/rng", torch::from_blob(w, {4}, torch::kInt64).clone());
+  t.emplace_back("meta/seconds", torch::tensor({seconds}, torch::kFloat64));
+  t.emplace_back("meta/metrics",
+                 torch::from_blob(const_cast<char*>(metrics.data()), {static_cast<int64_t>(metrics.size())}, torch::kUInt8).clone());
+  const std::vector<char> bytes = PickleTensors(t);
+  Hasher h;
+  h.Bytes(bytes.data(), bytes.size());
+  std::string out = kMagic + HexDigest(h.Digest()) + "\n";
+  out.append(bytes.begin(), bytes.end());
+  WriteFileAtomic(path, out);
+}
+
+void ReadCheckpoint(const std::string& path, Net& net, Adam& opt, int64_t* step, Rng* rng, double* seconds,
+                    std::string* metrics) {
+  const std::vector<char> all = ReadBytes(path);
+  const size_t head = sizeof(kMagic) - 1 + 16 + 1;
+  if (all.size() < head || std::memcmp(all.data(), kMagic, sizeof(kMagic) - 1) != 0)
+    Fail(path, "not a pg-train checkpoint (bad header; truncated?)");
+  const std::vector<char> bytes(all.begin() + static_cast<long>(head), all.end());
+  Hasher h;
+  h.Bytes(bytes.data(), bytes.size());
+  if (std::string(all.data() + sizeof(kMagic) - 1, 16) != HexDigest(h.Digest()))
+    Fail(path, "truncated or corrupted checkpoint (hash mismatch)");
+  const auto t = UnpickleTensors(bytes, path);
+  LoadInto(net, t, "net/", path);
+  std::map<std::string, torch::Tensor> m(t.begin(), t.end());
+  torch::NoGradGuard ng;
+  for (size_t i = 0; i < opt.names.size(); ++i) {
+    for (auto [pre, dst] : {std::pair{"adam_m/", &opt.m[i]}, std::pair{"adam_v/", &opt.v[i]}}) {
+      auto it = m.find(pre + opt.names[i]);
+      if (it == m.end() || it->second.sizes() != dst->sizes()) Fail(path, std::string("missing or misshapen ") + pre + opt.names[i]);
+      dst->copy_(it->second);
+    }
+  }
+  for (const char* k : {"meta/step", "meta/adam_t", "meta/rng", "meta/seconds", "meta/metrics"})
+    if (!m.count(k)) Fail(path, std::string("missing ") + k);
+  *step = m["meta/step"].item<int64_t>();
+  opt.t = m["meta/adam_t"].item<int64_t>();
+  const torch::Tensor r = m["meta/rng"].contiguous();
+  if (r.numel() != 4) Fail(path, "meta/rng: expected 4 words");
+  std::memcpy(rng->words().data(), r.data_ptr<int64_t>(), 4 * sizeof(int64_t));
+  *seconds = m["meta/seconds"].item<double>();
+  const torch::Tensor mt = m["meta/metrics"].contiguous();
+  metrics->assign(reinterpret_cast<const char*>(mt.data_ptr<uint8_t>()), static_cast<size_t>(mt.numel()));
+}
+
+// --- progress ----------------------------------------------------------------------------
+class Progress {
+ public:
+  Progress(std::string label, int64_t total, int64_t start, bool quiet)
+      : label_(std::move(label)), total_(total), start_step_(start), quiet_(quiet), tty_(isatty(2)) {
+    t0_ = last_ = std::chrono::steady_clock::now();
+  }
+  void Update(int64_t step, double loss, double val, bool force = false) {
+    if (quiet_) return;
+    const auto now = std::chrono::steady_clock::now();
+    const double since = std::chrono::duration<double>(now - last_).count();
+    if (!force && since < (tty_ ? 0.25 : 5.0)) return;
+    last_ = now;
+    const double el = std::chrono::duration<double>(now - t0_).count();
+    const double rate = el > 0 ? (step - start_step_) / el : 0;
+    const double eta = rate > 0 ? (total_ - step) / rate : 0;
+    char v[32] = "";
+    if (std::isfinite(val)) std::snprintf(v, sizeof v, " val %.4f", val);
+    if (tty_) {
+      const int w = 24, f = static_cast<int>(w * step / std::max<int64_t>(total_, 1));
+      std::fprintf(stderr, "\r%s [%s%s] %lld/%lld loss %.4f%s %.1f steps/s ETA %dm%02ds   ", label_.c_str(),
+                   std::string(f, '#').c_str(), std::string(w - f, '.').c_str(), static_cast<long long>(step),
+                   static_cast<long long>(total_), loss, v, rate, static_cast<int>(eta) / 60, static_cast<int>(eta) % 60);
+    } else {
+      std::fprintf(stderr, "%s: step %lld/%lld loss %.4f%s %.2f steps/s ETA %dm%02ds\n", label_.c_str(),
+                   static_cast<long long>(step), static_cast<long long>(total_), loss, v, rate,
+                   static_cast<int>(eta) / 60, static_cast<int>(eta) % 60);
+    }
+    std::fflush(stderr);
+  }
+  void Finish() {
+    if (!quiet_ && tty_) std::fprintf(stderr, "\n");
+  }
+
+ private:
+  std::string label_;
+  int64_t total_, start_step_;
+  bool quiet_, tty_;
+  std::chrono::steady_clock::time_point t0_, last_;
+};
+
+std::string Fmt(double x) {
+  if (!std::isfinite(x)) return "";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", x);
+  return b;
+}
+
+struct Job {
+  std::string dir;  // where model, metrics, checkpoint go
+  std::string label;
+  int task = -1;
+  uint64_t seed = 0;
+};
+
+// Trains one model into job.dir, continuing from job.dir/checkpoint.pt when it exists.
+void TrainOne(const Job& job, const AnyConfig& config, ObsKind obs, const TrainData& td,
+              const std::vector<EpisodeData>& train, const std::vector<EpisodeData>& val, int64_t steps,
+              int64_t checkpoint_every, bool quiet) {
+  if (fs::exists(job.dir + "/model.pt") && fs::exists(job.dir + "/model.json")) {
+    LoadModel(job.dir);  // finished earlier: check it is intact
+    return;
+  }
+  fs::create_directories(job.dir);
+  NetSpec spec;
+  spec.config = config;
+  spec.obs = obs;
+  spec.img_h = td.h;
+  spec.img_w = td.w;
+  spec.norm = ComputeNormalizer(train);
+  const CommonConfig& c = config.common();
+
+  Rng root(job.seed);
+  Rng init = root.Fork(), rng = root.Fork(), vrng = root.Fork();
+  Net net(spec);
+  net->Init(init);
+  Adam opt(net, c);
+  const WindowSampler sampler(Lengths(train), c.kappa_low, c.kappa_high);
+
+  std::vector<Drawn> vb;
+  if (!val.empty() && c.val_every > 0) {
+    const WindowSampler vs(Lengths(val), c.kappa_low, c.kappa_high);
+    for (int i = 0; i < c.val_batches; ++i) vb.push_back(Draw(val, vs, vrng, spec));
+  }
+  auto val_loss = [&]() {
+    torch::NoGradGuard ng;
+    double s = 0;
+    for (const auto& d : vb) s += net->Loss(d.batch, d.eps).total.item<double>();
+    return s / vb.size();
+  };
+
+  const std::string ckpt = job.dir + "/checkpoint.pt";
+  std::string metrics = "step,loss,nll,kl,val_loss,lr,seconds\n";
+  int64_t step = 0;
+  double seconds0 = 0;
+  if (fs::exists(ckpt)) ReadCheckpoint(ckpt, net, opt, &step, &rng, &seconds0, &metrics);
+  const auto t0 = std::chrono::steady_clock::now();
+  auto seconds = [&] { return seconds0 + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+
+  Progress prog(job.label, steps, step, quiet);
+  double loss_avg = NAN, nll_avg = 0, kl_avg = 0;
+  double last_val = NAN;
+  int n_avg = 0;
+  double sum_loss = 0, sum_nll = 0, sum_kl = 0;
+  net->train();
+  while (step < steps) {
+    const Drawn d = Draw(train, sampler, rng, spec);
+    const Losses L = net->Loss(d.batch, d.eps);
+    for (auto& p : opt.params) p.mutable_grad() = torch::Tensor();
+    L.total.backward();
+    ClipGradNorm(opt, c.grad_clip);
+    opt.Step();
+    ++step;
+    const double lt = L.total.item<double>();
+    if (!std::isfinite(lt)) Fail(job.dir, "loss is not finite at step " + std::to_string(step) + " (lower lr?)");
+    sum_loss += lt;
+    sum_nll += L.nll.item<double>();
+    sum_kl += L.kl.item<double>();
+    ++n_avg;
+    double vl = NAN;
+    if (!vb.empty() && (step % c.val_every == 0 || step == steps)) vl = last_val = val_loss();
+    if (step % c.log_every == 0 || step == steps || std::isfinite(vl)) {
+      loss_avg = sum_loss / n_avg;
+      nll_avg = sum_nll / n_avg;
+      kl_avg = sum_kl / n_avg;
+      metrics += std::to_string(step) + "," + Fmt(loss_avg) + "," + Fmt(nll_avg) + "," + Fmt(kl_avg) + "," + Fmt(vl) +
+                 "," + Fmt(c.lr) + "," + Fmt(seconds()) + "\n";
+      sum_loss = sum_nll = sum_kl = 0;
+      n_avg = 0;
+    }
+    prog.Update(step, std::isfinite(loss_avg) ? loss_avg : lt, last_val, step == steps);
+    if (checkpoint_every > 0 && step % checkpoint_every == 0 && step < steps) {
+      WriteCheckpoint(ckpt, net, opt, step, rng, seconds(), metrics);
+      WriteFileAtomic(job.dir + "/metrics.csv", metrics);
+    }
+  }
+  prog.Finish();
+  WriteCheckpoint(ckpt, net, opt, step, rng, seconds(), metrics);
+  WriteFileAtomic(job.dir + "/metrics.csv", metrics);
+  DrawCurve(ReadMetricsCsv(metrics), job.label + " (" + std::to_string(steps) + " steps)", job.dir + "/curve.png");
+  SaveModel(job.dir, net, job.task);
+}
+
+struct Resolved {
+  TrainOptions o;
+  AnyConfig config;
+};
+
+Resolved ReadRunConfig(const std::string& dir) {
+  const std::string p = dir + "/config.json";
+  const std::vector<char> b = ReadBytes(p);
+  Resolved r;
+  try {
+    const auto j = nlohmann::json::parse(std::string(b.begin(), b.end()));
+    r.o.method = MethodFromName(j.at("method").get<std::string>(), p + ": key 'method'");
+    r.o.obs = ObsFromName(j.at("obs").get<std::string>(), p + ": key 'obs'");
+    r.o.data = j.at("data").get<std::string>();
+    r.o.steps = j.at("steps").get<int64_t>();
+    r.o.seed = j.at("seed").get<uint64_t>();
+    r.o.threads = j.at("threads").get<int>();
+    r.o.checkpoint_every = j.at("checkpoint_every").get<int64_t>();
+    r.o.tasks = j.at("tasks").get<std::vector<std::string>>();
+    r.config = ParseConfig(r.o.method, j.at("config").dump(), p + ": config");
+    const std::string hash = j.at("dataset_hash").get<std::string>();
+    if (HexDigest(FileHash(r.o.data)) != hash)
+      Fail(r.o.data, "dataset changed since the run started (hash differs from " + p + ")");
+  } catch (const nlohmann::json::exception& e) {
+    std::string w = e.what();
+    for (char& c : w)
+      if (c == '\n') c = ' ';
+    Fail(p, w);
+  }
+  r.o.out = dir;
+  return r;
+}
+
+}  // namespace
+
+void Train(const TrainOptions& in) {
+  Resolved r;
+  const bool resume = !in.resume.empty();
+  if (resume) {
+    r = ReadRunConfig(in.resume);
+    r.o.quiet = in.quiet;
+  } else {
+    r.o = in;
+    r.config = in.config_path.empty() ? DefaultConfig(in.method) : ReadConfigFile(in.method, in.config_path);
+    if (in.out.empty()) Fail("--out", "a run directory is required");
+    if (fs::exists(in.out) && !(fs::is_directory(in.out) && fs::is_empty(in.out)))
+      Fail(in.out, "already exists and is not empty (use --resume " + in.out + " to continue it)");
+    if (in.steps < 1) Fail("--steps", "must be >= 1");
+    if (in.threads < 1) Fail("--threads", "must be >= 1");
+  }
+  TrainOptions& o = r.o;
+  std::vector<int> tasks;
+  if (o.method == Method::kBc) {
+    if (o.tasks.empty()) o.tasks = TaskNames();
+    for (const auto& t : o.tasks) {
+      const int i = TaskIndex(t);
+      if (i < 0) Fail("--tasks", "unknown task '" + t + "'");
+      tasks.push_back(i);
+    }
+  } else if (!o.tasks.empty()) {
+    Fail("--tasks", "only for --method bc");
+  }
+  torch::set_num_threads(o.threads);
+  const TrainData td = LoadTrainData(o.data, o.method, o.obs);
+  if (o.method == Method::kBc)
+    for (int t : tasks) {
+      bool any = false;
+      for (const auto& e : td.train) any = any || e.task == t;
+      if (!any) Fail(o.data, "no training demos of task '" + TaskNames()[t] + "'");
+    }
+  if (!resume) {
+    fs::create_directories(o.out);
+    nlohmann::ordered_json j;
+    j["method"] = MethodName(o.method);
+    j["obs"] = ObsName(o.obs);
+    j["data"] = fs::absolute(o.data).string();
+    j["dataset_hash"] = HexDigest(td.file_hash);
+    j["dataset_kind"] = td.kind;
+    j["train_episodes"] = td.train.size();
+    j["val_episodes"] = td.val.size();
+    double mean_s, std_s;
+    LengthStats(td.train, &mean_s, &std_s);
+    j["train_episode_seconds_mean"] = mean_s;
+    j["steps"] = o.steps;
+    j["seed"] = o.seed;
+    j["threads"] = o.threads;
+    j["checkpoint_every"] = o.checkpoint_every;
+    j["tasks"] = o.tasks;
+    j["config_file"] = o.config_path.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(o.config_path);
+    j["git"] = GitHash();
+    j["torch_threads"] = torch::get_num_threads();
+    j["config"] = nlohmann::ordered_json::parse(ConfigJson(r.config));
+    WriteFileAtomic(o.out + "/config.json", j.dump(2) + "\n");
+  }
+  const std::string base = std::string("pg-train ") + MethodName(o.method);
+  if (o.method != Method::kBc) {
+    TrainOne(Job{o.out, base, -1, o.seed}, r.config, o.obs, td, td.train, td.val, o.steps, o.checkpoint_every, o.quiet);
+    return;
+  }
+  for (size_t i = 0; i < tasks.size(); ++i) {
+    const int t = tasks[i];
+    std::vector<EpisodeData> tr, va;
+    for (const auto& e : td.train)
+      if (e.task == t) tr.push_back(e);
+    for (const auto& e : td.val)
+      if (e.task == t) va.push_back(e);
+    Rng seeds(o.seed);
+    for (int k = 0; k <= t; ++k) seeds.NextU64();
+    Job job{o.out + "/" + TaskNames()[t],
+            base + " " + TaskNames()[t] + " (" + std::to_string(i + 1) + "/" + std::to_string(tasks.size()) + ")", t,
+            seeds.NextU64()};
+    TrainOne(job, r.config, o.obs, td, tr, va, o.steps, o.checkpoint_every, o.quiet);
+  }
+}
+
+}  // namespace pg::learning

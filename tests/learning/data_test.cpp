@@ -1,0 +1,116 @@
+// Windows, configs, task names and dataset checks of the learner (no torch needed).
+#include <catch2/catch.hpp>
+
+#include <set>
+
+#include "core/error.h"
+#include "learning/config.h"
+#include "learning/data.h"
+#include "tasks/tasks.h"
+#include "test_util.h"
+#include "tiny_data.h"
+
+using namespace pg;
+using namespace pg::learning;
+
+TEST_CASE("Windows never cross an episode boundary and cover every start") {
+  const std::vector<int64_t> lengths = {40, 7, 100, 33, 64};
+  const WindowSampler ws(lengths, 8, 48);
+  Rng rng(3);
+  std::set<std::pair<int, int64_t>> starts_at_32;
+  std::set<int> kappas;
+  for (int i = 0; i < 20000; ++i) {
+    const int kappa = ws.DrawKappa(rng);
+    REQUIRE(kappa >= 8);
+    REQUIRE(kappa <= 48);
+    kappas.insert(kappa);
+    const Window w = ws.Draw(rng, kappa);
+    REQUIRE(w.length == kappa);
+    REQUIRE(w.start >= 0);
+    REQUIRE(w.start + w.length <= lengths[w.episode]);  // inside its episode
+    REQUIRE(lengths[w.episode] >= kappa);
+    if (kappa == 32) starts_at_32.insert({w.episode, w.start});
+  }
+  CHECK(kappas.size() == 41);  // every kappa in [8, 48]
+  // kappa = 32 fits episodes 0 (9 starts), 2 (69), 3 (2), 4 (33): 113 starts, all seen.
+  CHECK(starts_at_32.size() == 113);
+  // Seeded: the same seed, the same windows.
+  Rng a(7), b(7);
+  for (int i = 0; i < 100; ++i) {
+    const int ka = ws.DrawKappa(a), kb = ws.DrawKappa(b);
+    REQUIRE(ka == kb);
+    const Window wa = ws.Draw(a, ka), wb = ws.Draw(b, kb);
+    REQUIRE((wa.episode == wb.episode && wa.start == wb.start));
+  }
+  // kappa is capped by the longest episode.
+  const WindowSampler small({5, 9}, 20, 30);
+  CHECK(small.DrawKappa(rng) == 9);
+  CHECK(small.Draw(rng, 9).episode == 1);
+}
+
+TEST_CASE("Task names follow tasks::Task") {
+  REQUIRE(TaskNames().size() == static_cast<size_t>(tasks::kNumTasks));
+  for (int i = 0; i < tasks::kNumTasks; ++i) CHECK(TaskNames()[i] == tasks::Name(static_cast<tasks::Task>(i)));
+  CHECK(TaskIndex("push_red") == static_cast<int>(tasks::Task::kPushRed));
+  CHECK(TaskIndex("nope") == -1);
+}
+
+TEST_CASE("Configs: round trip, unknown keys, ranges and types fail in one line naming file and key") {
+  for (Method m : {Method::kLmp, Method::kGcbc, Method::kBc, Method::kMtbc}) {
+    const AnyConfig d = DefaultConfig(m);
+    const AnyConfig r = ParseConfig(m, ConfigJson(d), "x.json");
+    CHECK(ConfigJson(r) == ConfigJson(d));
+    ValidateConfig(PaperConfig(m), "paper");
+  }
+  const AnyConfig c = ParseConfig(Method::kLmp, R"({"beta": 0.05, "kappa_low": 20})", "c.json");
+  CHECK(c.lmp.beta == 0.05);
+  CHECK(c.lmp.kappa_low == 20);
+  CHECK(c.lmp.kappa_high == 64);
+  auto err = [](Method m, const std::string& text) {
+    try {
+      ParseConfig(m, text, "bad.json");
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  CHECK(err(Method::kLmp, R"({"bogus": 1})") == "bad.json: key 'bogus': unknown key for method lmp");
+  CHECK(err(Method::kGcbc, R"({"beta": 0.1})") == "bad.json: key 'beta': unknown key for method gcbc");
+  CHECK(err(Method::kLmp, R"({"batch": 0})") == "bad.json: key 'batch': 0 is out of range [1, 4096]");
+  CHECK(err(Method::kLmp, R"({"lr": -1})").find("bad.json: key 'lr': ") == 0);
+  CHECK(err(Method::kLmp, R"({"beta": 1.0})") == "bad.json: key 'beta': must be < 1");
+  CHECK(err(Method::kLmp, R"({"batch": 1.5})") == "bad.json: key 'batch': expected an integer");
+  CHECK(err(Method::kLmp, R"({"kappa_low": 40, "kappa_high": 30})").find("bad.json: key 'kappa_high'") == 0);
+  CHECK(err(Method::kLmp, R"({"batch": )").find("bad.json: not valid JSON") == 0);
+  CHECK(err(Method::kLmp, "[1]") == "bad.json: expected a JSON object of config keys");
+  for (const std::string& e : {err(Method::kLmp, R"({"batch": )"), err(Method::kLmp, R"({"x": 1})")})
+    CHECK(e.find('\n') == std::string::npos);
+}
+
+TEST_CASE("Training data: splits, clipping, normalisation and the dataset kind") {
+  test::TempDir dir;
+  const std::string play = (dir.path / "play.h5").string(), expert = (dir.path / "expert.h5").string();
+  test::WriteTinyPlay(play, 4, 90);
+  test::WriteTinyExpert(expert, 2, 3, 40);
+  const TrainData p = LoadTrainData(play, Method::kGcbc, ObsKind::kState);
+  CHECK(p.kind == "play");
+  CHECK(p.train.size() == 3);
+  CHECK(p.val.size() == 1);
+  CHECK(p.train[0].state.size() == 90u * kStateDim);
+  CHECK(p.train[0].state[19] == 0.0f);  // red lamp off at the start, on later
+  CHECK(p.train[0].state[89 * kStateDim + 19] == 1.0f);
+  const Normalizer z = ComputeNormalizer(p.train);
+  CHECK(z.std[20] == 1.0f);  // a constant column (green lamp never lit)
+  CHECK(z.std[0] > 0.0f);
+  const TrainData e = LoadTrainData(expert, Method::kMtbc, ObsKind::kState);
+  CHECK(e.train.size() == 6);
+  CHECK(e.val.size() == 2);
+  CHECK(e.train[0].task == 0);
+  CHECK(LoadTrainData(expert, Method::kBc, ObsKind::kState, 1).train.size() == 3);
+  CHECK_THROWS_WITH(LoadTrainData(expert, Method::kLmp, ObsKind::kState),
+                    play.substr(0, 0) + expert + ": dataset kind is 'expert' but --method lmp needs a play dataset");
+  CHECK_THROWS_WITH(LoadTrainData(play, Method::kBc, ObsKind::kState),
+                    play + ": dataset kind is 'play' but --method bc needs an expert dataset");
+  CHECK_THROWS_WITH(LoadTrainData(play, Method::kGcbc, ObsKind::kRgb), Catch::Contains("obs/rgb: missing"));
+  CHECK_THROWS_WITH(LoadTrainData(expert, Method::kBc, ObsKind::kState, 9), Catch::Contains("no training demos"));
+}

@@ -1,0 +1,219 @@
+// Training, saving/loading, inference policies and the Python reading of a model (tiny models and
+// datasets: every case takes seconds).
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <filesystem>
+
+#include "core/error.h"
+#include "learning/curve.h"
+#include "learning/model_io.h"
+#include "learning/nets.h"
+#include "learning/policies.h"
+#include "learning/train.h"
+#include "test_util.h"
+#include "tiny_data.h"
+
+using namespace pg;
+using namespace pg::learning;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string TinyConfig(Method m) { return test::TinyConfigJson(m == Method::kLmp); }
+
+struct Run {
+  std::string dir;
+  std::vector<CurvePoint> metrics;
+};
+
+Run TrainTiny(const fs::path& root, const std::string& name, Method m, const std::string& data, int64_t steps,
+              uint64_t seed = 1, ObsKind obs = ObsKind::kState, std::vector<std::string> tasks = {}) {
+  const std::string cfg = (root / (name + ".json")).string();
+  test::WriteBytes(cfg, TinyConfig(m));
+  TrainOptions o;
+  o.method = m;
+  o.obs = obs;
+  o.data = data;
+  o.steps = steps;
+  o.seed = seed;
+  o.threads = 1;
+  o.out = (root / name).string();
+  o.config_path = cfg;
+  o.checkpoint_every = 0;
+  o.tasks = tasks;
+  o.quiet = true;
+  Train(o);
+  Run r{o.out, {}};
+  const std::string mdir = m == Method::kBc ? o.out + "/" + tasks.at(0) : o.out;
+  r.metrics = ReadMetricsCsv(test::ReadBytes(mdir + "/metrics.csv"));
+  return r;
+}
+
+struct Data {
+  test::TempDir dir;
+  std::string play, expert;
+  Data() {
+    play = (dir.path / "play.h5").string();
+    expert = (dir.path / "expert.h5").string();
+    test::WriteTinyPlay(play, 5, 120);
+    test::WriteTinyExpert(expert, 3, 3, 50);
+  }
+};
+Data& Shared() {
+  static Data d;
+  return d;
+}
+
+rollout::Observation TinyObs(int64_t step, double x) {
+  rollout::Observation o;
+  o.state[0] = x, o.state[1] = -0.1, o.state[2] = 0.6, o.state[6] = o.state[7] = 0.04;
+  o.state[10] = 0.75;
+  o.step = step;
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("Each method overfits a tiny dataset: the action NLL falls at least 3x in 300 steps") {
+  Data& d = Shared();
+  for (Method m : {Method::kLmp, Method::kGcbc, Method::kBc, Method::kMtbc}) {
+    const bool play = UsesPlay(m);
+    std::vector<std::string> tasks;
+    if (m == Method::kBc) tasks = {TaskNames()[1]};
+    const Run r = TrainTiny(d.dir.path, std::string("fit_") + MethodName(m), m, play ? d.play : d.expert, 300, 1,
+                            ObsKind::kState, tasks);
+    REQUIRE(r.metrics.size() >= 10);
+    const double first = r.metrics.front().nll, last = r.metrics.back().nll;
+    INFO(MethodName(m) << ": NLL " << first << " -> " << last);
+    CHECK(last < first / 3.0);
+    CHECK(std::isfinite(r.metrics.back().val));
+    if (m == Method::kLmp) CHECK(r.metrics.back().kl > 0.0);
+    const std::string mdir = m == Method::kBc ? r.dir + "/" + tasks[0] : r.dir;
+    for (const char* f : {"model.pt", "model.json", "metrics.csv", "checkpoint.pt", "curve.png"})
+      CHECK(fs::exists(mdir + "/" + f));
+    CHECK(fs::exists(r.dir + "/config.json"));
+  }
+}
+
+TEST_CASE("Same seed -> identical weights; another seed -> different; save -> load gives identical outputs") {
+  Data& d = Shared();
+  const Run a = TrainTiny(d.dir.path, "det_a", Method::kLmp, d.play, 30, 5);
+  const Run b = TrainTiny(d.dir.path, "det_b", Method::kLmp, d.play, 30, 5);
+  const Run c = TrainTiny(d.dir.path, "det_c", Method::kLmp, d.play, 30, 6);
+  CHECK(test::ReadBytes(a.dir + "/model.pt") == test::ReadBytes(b.dir + "/model.pt"));
+  CHECK(test::ReadBytes(a.dir + "/model.pt") != test::ReadBytes(c.dir + "/model.pt"));
+
+  // A model in memory, saved and loaded: the same tensors and the same outputs, bit for bit.
+  NetSpec spec;
+  spec.config = ParseConfig(Method::kLmp, TinyConfig(Method::kLmp), "tiny");
+  const TrainData td = LoadTrainData(d.play, Method::kLmp, ObsKind::kState);
+  spec.norm = ComputeNormalizer(td.train);
+  Net net(spec);
+  Rng init(3);
+  net->Init(init);
+  test::TempDir out;
+  SaveModel(out.path.string(), net, -1);
+  Net back = LoadModel(out.path.string());
+  const WindowSampler ws({120}, 12, 12);
+  Rng r(4);
+  std::vector<Window> w = {ws.Draw(r, 12), ws.Draw(r, 12)};
+  const Batch batch = MakeBatch(td.train, w, false);
+  const torch::Tensor eps = torch::randn({2, 4}, torch::TensorOptions().dtype(torch::kFloat32));
+  torch::NoGradGuard ng;
+  const Losses l1 = net->Loss(batch, eps), l2 = back->Loss(batch, eps);
+  CHECK(l1.total.item<float>() == l2.total.item<float>());
+  CHECK(l1.kl.item<float>() == l2.kl.item<float>());
+}
+
+TEST_CASE("Trained models act as rollout::Policy objects: seeded, bounded, replanning") {
+  Data& d = Shared();
+  const Run lmp = TrainTiny(d.dir.path, "pol_lmp", Method::kLmp, d.play, 20);
+  const Run bc = TrainTiny(d.dir.path, "pol_bc", Method::kBc, d.expert, 10, 1, ObsKind::kState, {TaskNames()[0], TaskNames()[2]});
+  const Run mt = TrainTiny(d.dir.path, "pol_mtbc", Method::kMtbc, d.expert, 10);
+  rollout::Goal goal;
+  goal.has_obs = true;
+  goal.obs = TinyObs(0, 0.2);
+  goal.task = 2;
+  const auto& bounds = robot::Bounds();
+  for (const std::string& dir : {lmp.dir, bc.dir, mt.dir}) {
+    auto factory = LoadPolicies(dir);
+    auto p1 = factory->Make(), p2 = factory->Make();
+    std::vector<robot::Action> a1, a2, a3;
+    p1->Reset(goal, 42);
+    p2->Reset(goal, 42);
+    for (int t = 0; t < 70; ++t) a1.push_back(p1->Act(TinyObs(t, 0.001 * t)));
+    for (int t = 0; t < 70; ++t) a2.push_back(p2->Act(TinyObs(t, 0.001 * t)));
+    p1->Reset(goal, 43);
+    for (int t = 0; t < 70; ++t) a3.push_back(p1->Act(TinyObs(t, 0.001 * t)));
+    CHECK(a1 == a2);
+    CHECK(a1 != a3);
+    for (const auto& a : a1)
+      for (int k = 0; k < robot::kActionDim; ++k) {
+        REQUIRE(a[k] >= bounds.lo[k] - 1e-12);
+        REQUIRE(a[k] <= bounds.hi[k] + 1e-12);
+      }
+  }
+  // Mean plan and mode actions: no randomness left.
+  PolicyOptions det;
+  det.plan_mean = det.action_mode = true;
+  auto f = LoadPolicies(lmp.dir, det);
+  auto p = f->Make();
+  p->Reset(goal, 1);
+  const robot::Action x = p->Act(TinyObs(0, 0.0));
+  p->Reset(goal, 2);
+  CHECK(p->Act(TinyObs(0, 0.0)) == x);
+  // A bc run directory without the goal's task, or a goal-less goal-conditioned policy: one-line errors.
+  auto bcp = LoadPolicies(bc.dir)->Make();
+  rollout::Goal g5;
+  g5.task = 5;
+  CHECK_THROWS_WITH(bcp->Reset(g5, 1), "policy bc: no model for task 5");
+  CHECK_THROWS_AS(LoadPolicies(lmp.dir)->Make()->Reset(rollout::Goal(), 1), Error);
+}
+
+TEST_CASE("Python (Debian python3-torch) computes the same action distribution as C++") {
+  Data& d = Shared();
+  const Run r = TrainTiny(d.dir.path, "py_lmp", Method::kLmp, d.play, 20);
+  Net net = LoadModel(r.dir);
+  torch::NoGradGuard ng;
+  std::vector<float> s(kStateDim, 0.1f), g(kStateDim, -0.2f);
+  s[0] = 0.05f, g[0] = 0.3f, s[19] = 1.0f;
+  const torch::Tensor st = torch::from_blob(s.data(), {1, 1, kStateDim}).clone();
+  const torch::Tensor gt = torch::from_blob(g.data(), {1, 1, kStateDim}).clone();
+  const torch::Tensor f = net->Features(st, torch::Tensor());
+  const torch::Tensor goal = net->Goal(net->Features(gt, torch::Tensor()).select(1, 0));
+  torch::Tensor mu, lv;
+  net->Propose(f.select(1, 0), goal, &mu, &lv);
+  const Modl m = net->Policy(net->PolicyInput(f, goal, mu, torch::Tensor()), torch::Tensor(), nullptr);
+  const torch::Tensor probs = ModlBinProbs(m, 256, -7.0).reshape({kActionDim, 256});
+  const std::string io = r.dir + "/python_check.pt";
+  const std::vector<char> bytes = PickleTensors({{"state", st.view({kStateDim})}, {"goal", gt.view({kStateDim})},
+                                                 {"z", mu.view({-1})}, {"probs", probs}});
+  test::WriteBytes(io, std::string(bytes.begin(), bytes.end()));
+  const auto res = test::Run("/usr/bin/python3 " PG_SOURCE_DIR "/benchmarks/pg_models.py check " + r.dir + " " + io);
+  INFO(res.out << res.err);
+  CHECK(res.exit_code == 0);
+  CHECK(res.out.find("same action distribution") != std::string::npos);
+}
+
+TEST_CASE("Pixels: the conv encoder path trains and acts on images") {
+  test::TempDir dir;
+  const std::string play = (dir.path / "rgb.h5").string();
+  test::WriteTinyPlay(play, 3, 60, 40);
+  const Run r = TrainTiny(dir.path, "rgb_gcbc", Method::kGcbc, play, 60, 1, ObsKind::kRgb);
+  CHECK(r.metrics.back().nll < r.metrics.front().nll / 2.0);
+  auto p = LoadPolicies(r.dir)->Make();
+  rollout::Goal goal;
+  goal.has_obs = true;
+  goal.obs = TinyObs(0, 0.1);
+  CHECK_THROWS_WITH(p->Reset(goal, 1), Catch::Contains("needs a 40x40 camera image"));
+  auto with_image = [](rollout::Observation o) {
+    o.rgb.assign(40 * 40 * 3, 80);
+    o.rgb_height = o.rgb_width = 40;
+    return o;
+  };
+  goal.obs = with_image(goal.obs);
+  p->Reset(goal, 1);
+  const robot::Action a = p->Act(with_image(TinyObs(0, 0.0)));
+  for (double v : a) CHECK(std::isfinite(v));
+}
