@@ -106,6 +106,12 @@ TrainData LoadTrainData(const std::string& path, Method method, ObsKind obs, int
       }
     }
   };
+  // Without a val mask, the last training episode is held out for validation (play files are
+  // written with a train mask only); a file of one episode has no validation.
+  if (val_names.empty() && train_names.size() >= 2 && UsesPlay(method)) {
+    val_names.push_back(train_names.back());
+    train_names.pop_back();
+  }
   load(train_names, td.train);
   load(val_names, td.val);
   if (td.train.empty())

@@ -42,7 +42,7 @@ struct TrainData {
 };
 
 // Reads the train and val splits (masks "train" / "val"; without a "train" mask every episode is
-// training data) of a dataset for `method`: lmp/gcbc need kind "play", bc/mtbc kind "expert".
+// training data; play without a "val" mask: the last training episode is held out as val) of a dataset for `method`: lmp/gcbc need kind "play", bc/mtbc kind "expert".
 // `task` >= 0 keeps only that task's demos. `rgb` reads obs/rgb too (required then). Throws a
 // one-line pg::Error naming the file on anything wrong.
 TrainData LoadTrainData(const std::string& path, Method method, ObsKind obs, int task = -1);

@@ -21,57 +21,13 @@
 #include "learning/data.h"
 #include "learning/model_io.h"
 #include "learning/nets.h"
+#include "learning/optim.h"
 
 namespace pg::learning {
 
 namespace fs = std::filesystem;
 
 namespace {
-
-// Adam written out (same update as torch.optim.Adam) so that its state is plain tensors we save.
-struct Adam {
-  std::vector<std::string> names;
-  std::vector<torch::Tensor> params, m, v;
-  int64_t t = 0;
-  double lr, b1, b2, eps;
-
-  Adam(Net& net, const CommonConfig& c) : lr(c.lr), b1(c.adam_beta1), b2(c.adam_beta2), eps(c.adam_eps) {
-    for (auto& kv : net->named_parameters(true)) {
-      names.push_back(kv.key());
-      params.push_back(kv.value());
-      m.push_back(torch::zeros_like(kv.value()));
-      v.push_back(torch::zeros_like(kv.value()));
-    }
-  }
-  void Step() {
-    torch::NoGradGuard ng;
-    ++t;
-    const double bc1 = 1.0 - std::pow(b1, static_cast<double>(t));
-    const double bc2 = 1.0 - std::pow(b2, static_cast<double>(t));
-    for (size_t i = 0; i < params.size(); ++i) {
-      const torch::Tensor& g = params[i].grad();
-      if (!g.defined()) continue;
-      m[i].mul_(b1).add_(g, 1.0 - b1);
-      v[i].mul_(b2).addcmul_(g, g, 1.0 - b2);
-      const torch::Tensor denom = (v[i].sqrt() / std::sqrt(bc2)).add_(eps);
-      params[i].addcdiv_(m[i], denom, -lr / bc1);
-    }
-  }
-};
-
-double ClipGradNorm(Adam& opt, double max_norm) {
-  torch::NoGradGuard ng;
-  double sq = 0;
-  for (auto& p : opt.params)
-    if (p.grad().defined()) sq += p.grad().pow(2).sum().item<double>();
-  const double norm = std::sqrt(sq);
-  if (max_norm > 0 && norm > max_norm) {
-    const double s = max_norm / (norm + 1e-6);
-    for (auto& p : opt.params)
-      if (p.grad().defined()) p.grad().mul_(s);
-  }
-  return norm;
-}
 
 torch::Tensor Noise(Rng& rng, int64_t b, int64_t z) {
   std::vector<float> v(static_cast<size_t>(b * z));
@@ -269,11 +225,7 @@ void TrainOne(const Job& job, const AnyConfig& config, ObsKind obs, const TrainD
   net->train();
   while (step < steps) {
     const Drawn d = Draw(train, sampler, rng, spec);
-    const Losses L = net->Loss(d.batch, d.eps);
-    for (auto& p : opt.params) p.mutable_grad() = torch::Tensor();
-    L.total.backward();
-    ClipGradNorm(opt, c.grad_clip);
-    opt.Step();
+    const Losses L = TrainStep(net, opt, d.batch, d.eps, c.grad_clip);
     ++step;
     const double lt = L.total.item<double>();
     if (!std::isfinite(lt)) Fail(job.dir, "loss is not finite at step " + std::to_string(step) + " (lower lr?)");

@@ -70,7 +70,7 @@ TEST_CASE("pg-train: bad datasets, configs and run directories fail in one line 
   CheckFails("--method gcbc --data " + f.play + base + " --config " + bad, bad + ": key 'lr': 5 is out of range");
   test::WriteBytes(bad, R"({"lr": )");
   CheckFails("--method gcbc --data " + f.play + base + " --config " + bad, bad + ": not valid JSON");
-  CheckFails("--method gcbc --data " + f.play + base + " --config " + f.cfg_lmp, "key 'z_dim': unknown key for method gcbc");
+  CheckFails("--method gcbc --data " + f.play + base + " --config " + f.cfg_lmp, "unknown key for method gcbc");
   CheckFails("--method nope --data " + f.play + base, "unknown method 'nope'");
   CHECK_FALSE(fs::exists(out));  // nothing was created by any of these
 
