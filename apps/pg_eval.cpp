@@ -22,6 +22,8 @@
 #include "rollout/seeds.h"
 
 #ifdef PG_WITH_LEARNING
+#include <nlohmann/json.hpp>
+
 #include "learning/policies.h"
 #endif
 
@@ -234,6 +236,39 @@ int Videos(const Options& o, const std::shared_ptr<const scene::Model>& model, c
   return mismatches ? 1 : 0;
 }
 
+#ifdef PG_WITH_LEARNING
+// A pg-train run directory: what it is (config.json) and its policies (learning::LoadPolicies).
+eval::LoadedModel LoadTrained(const std::string& dir, int threads) {
+  const std::string path = dir + "/config.json";
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(ReadText(path));
+  } catch (const nlohmann::json::exception& e) {
+    Fail(path, std::string("not valid JSON (") + e.what() + ")");
+  }
+  eval::LoadedModel m;
+  m.info.dir = dir;
+  try {
+    m.info.method = j.at("method").get<std::string>();
+    m.info.input = j.at("obs").get<std::string>();
+    m.info.train_seed = j.at("seed").get<uint64_t>();
+    if (j.contains("image_size")) m.info.image_size = j.at("image_size").get<int>();
+  } catch (const nlohmann::json::exception& e) {
+    Fail(path, std::string("not a pg-train run (") + e.what() + ")");
+  }
+  if (m.info.method != "lmp" && m.info.method != "gcbc" && m.info.method != "bc" && m.info.method != "mtbc")
+    Fail(path, "key 'method': unknown method '" + m.info.method + "'");
+  if (m.info.input == "rgb" && m.info.image_size <= 0) m.info.image_size = 128;
+  m.info.label = eval::MethodLabel(m.info.method);
+  m.info.labels = (m.info.method == "lmp" || m.info.method == "gcbc") ? "unlabeled" : "labeled";
+  m.info.goal_conditioned = m.info.method == "lmp" || m.info.method == "gcbc";
+  learning::PolicyOptions po;
+  po.threads = threads;
+  m.factory = std::shared_ptr<rollout::PolicyFactory>(learning::LoadPolicies(dir, po));
+  return m;
+}
+#endif
+
 int EvalMain(int argc, char** argv) {
   Options o;
 #ifdef PG_ROBUSTNESS
@@ -333,7 +368,8 @@ int EvalMain(int argc, char** argv) {
   auto model = scene::LoadModel(o.scene);
   robot::Controller ctrl(model);
 #ifdef PG_WITH_LEARNING
-  learning::RegisterWithEval();
+  // Batch-1 policy steps on every worker thread: one torch thread each (torch's count is global).
+  eval::RegisterTrainedModelLoader([](const std::string& dir, int) { return LoadTrained(dir, 1); });
 #endif
   std::vector<eval::LoadedModel> ms;
   std::vector<eval::ModelInfo> infos;
