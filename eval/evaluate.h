@@ -8,6 +8,7 @@
 // checker at any step; success at the end is recorded too. Seeds: rollout/seeds.h.
 #pragma once
 
+#include <array>
 #include <functional>
 #include <map>
 #include <string>
@@ -97,5 +98,11 @@ std::string ReportJson(const std::vector<MethodSummary>& s, const std::vector<Ro
 // grid with one panel per task.
 std::vector<uint8_t> PlotRobustness(const std::vector<MethodSummary>& s);
 std::vector<uint8_t> PlotRobustnessPerTask(const std::vector<MethodSummary>& s);
+// The latent plan map: 2-D points, "play" in grey, task names in colour with a legend.
+std::vector<uint8_t> PlotLatent(const std::vector<std::array<double, 2>>& xy, const std::vector<std::string>& label);
+// Success against minutes of play for play-trained methods, with expert-trained methods as
+// horizontal lines (the paper's Fig. 5). points[label] = (minutes, success 0..1); lines[label].
+std::vector<uint8_t> PlotAblation(const std::map<std::string, std::vector<std::pair<double, double>>>& points,
+                                  const std::map<std::string, double>& lines);
 
 }  // namespace pg::eval

@@ -1,5 +1,6 @@
 // Robustness plots with OpenCV drawing: success against end-effector perturbation.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <set>
 
@@ -38,7 +39,7 @@ void Panel(cv::Mat& img, cv::Rect r, const std::vector<Series>& series, double m
   for (int i = 0; i <= 4; ++i) {
     const double x = max_x * i / 4;
     char buf[16];
-    std::snprintf(buf, sizeof buf, "%.2g", x);
+    std::snprintf(buf, sizeof buf, "%g", std::round(x * 1000) / 1000);
     cv::putText(img, buf, {X(x) - 10, b + static_cast<int>(16 * font)}, cv::FONT_HERSHEY_SIMPLEX, 0.4 * font, {60, 60, 60}, 1, cv::LINE_AA);
   }
   cv::rectangle(img, {l, Y(1)}, {l + w, b}, {0, 0, 0}, 1);
@@ -122,6 +123,66 @@ std::vector<uint8_t> PlotRobustnessPerTask(const std::vector<MethodSummary>& ss)
     cv::line(img, {x, y}, {x + 24, y}, kColours[i % 6], 2, cv::LINE_AA);
     cv::putText(img, any[i].label, {x + 30, y + 5}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
   }
+  return Encode(img);
+}
+
+}  // namespace pg::eval
+
+namespace pg::eval {
+
+std::vector<uint8_t> PlotLatent(const std::vector<std::array<double, 2>>& xy, const std::vector<std::string>& label) {
+  const int W = 900, H = 700, plot = 640;
+  cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
+  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+  for (const auto& p : xy) x0 = std::min(x0, p[0]), x1 = std::max(x1, p[0]), y0 = std::min(y0, p[1]), y1 = std::max(y1, p[1]);
+  const double sx = (x1 - x0) > 0 ? (plot - 40) / (x1 - x0) : 1, sy = (y1 - y0) > 0 ? (plot - 40) / (y1 - y0) : 1;
+  auto P = [&](const std::array<double, 2>& p) {
+    return cv::Point(30 + static_cast<int>((p[0] - x0) * sx), 40 + static_cast<int>((p[1] - y0) * sy));
+  };
+  std::vector<std::string> names;
+  for (tasks::Task t : tasks::AllTasks()) names.push_back(tasks::Name(t));
+  auto colour = [&](size_t k) {
+    cv::Mat hsv(1, 1, CV_8UC3, cv::Scalar(static_cast<int>(180 * k / names.size()), 220, 210)), bgr;
+    cv::cvtColor(hsv, bgr, cv::COLOR_HSV2BGR);
+    const cv::Vec3b c = bgr.at<cv::Vec3b>(0, 0);
+    return cv::Scalar(c[0], c[1], c[2]);
+  };
+  for (size_t i = 0; i < xy.size(); ++i)
+    if (label[i] == "play") cv::circle(img, P(xy[i]), 2, {190, 190, 190}, cv::FILLED, cv::LINE_AA);
+  for (size_t i = 0; i < xy.size(); ++i) {
+    const auto it = std::find(names.begin(), names.end(), label[i]);
+    if (it != names.end()) cv::circle(img, P(xy[i]), 5, colour(it - names.begin()), cv::FILLED, cv::LINE_AA);
+  }
+  cv::putText(img, "latent plans (t-SNE): play windows (grey), validation demos by task", {20, 24},
+              cv::FONT_HERSHEY_SIMPLEX, 0.55, {0, 0, 0}, 1, cv::LINE_AA);
+  for (size_t k = 0; k < names.size(); ++k) {
+    const int y = 60 + static_cast<int>(k) * 30;
+    cv::circle(img, {plot + 40, y}, 6, colour(k), cv::FILLED, cv::LINE_AA);
+    cv::putText(img, names[k], {plot + 55, y + 5}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {0, 0, 0}, 1, cv::LINE_AA);
+  }
+  return Encode(img);
+}
+
+}  // namespace pg::eval
+
+namespace pg::eval {
+
+std::vector<uint8_t> PlotAblation(const std::map<std::string, std::vector<std::pair<double, double>>>& points,
+                                  const std::map<std::string, double>& lines) {
+  cv::Mat img(480, 780, CV_8UC3, cv::Scalar(255, 255, 255));
+  std::vector<Series> series;
+  double max_x = 0;
+  for (const auto& [label, xy] : points) {
+    Series s{label, xy};
+    std::sort(s.xy.begin(), s.xy.end());
+    for (const auto& p : s.xy) max_x = std::max(max_x, p.first);
+    series.push_back(s);
+  }
+  if (max_x <= 0) max_x = 180;
+  for (const auto& [label, v] : lines) series.push_back({label, {{0, v}, {max_x, v}}});
+  Panel(img, {0, 0, 540, 480}, series, max_x, "success % (mean of 18 tasks) against minutes of play", 1.0, false);
+  cv::putText(img, "minutes of play", {220, 474}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {0, 0, 0}, 1, cv::LINE_AA);
+  Legend(img, series, 550, 60);
   return Encode(img);
 }
 
