@@ -18,6 +18,7 @@ constexpr double kButtonY = 0.20, kButtonPressZ = 0.83, kButtonAboveZ = 0.93;
 constexpr double kFlatGraspZ = kDeskTopZ + kBlockHalfShort + 0.003;    // TCP for a flat block
 constexpr double kUprightGraspZ = kDeskTopZ + 2 * kBlockHalfLong - 0.025;
 constexpr double kOpen = 0.038, kClosed = 0.0;
+constexpr double kExpertPace = 1.6;
 
 robot::Waypoint W(const Eigen::Vector3d& p, double yaw, double fingers, double seconds) {
   return {p, Eigen::Vector3d(0, 0, yaw), fingers, seconds};
@@ -269,7 +270,9 @@ physics::State Experts::SampleStart(Task t, Rng& rng, physics::World* scratch) c
 
 prim::Path Experts::Plan(Task t, const Snapshot& start, Rng& rng, Snapshot* intended) const {
   using namespace prim;
-  const double speed = rng.Uniform(0.85, 1.2);
+  // The experts move kExpertPace times faster than the primitives' nominal timings (demos average
+  // about 3 s, as in the paper); the play operator keeps the nominal pace (0.6-1.5).
+  const double speed = kExpertPace * rng.Uniform(0.85, 1.2);
   Path p;
   auto add = [&](const Path& q) { p.insert(p.end(), q.begin(), q.end()); };
   Snapshot goal = start;
@@ -323,7 +326,8 @@ prim::Path Experts::Plan(Task t, const Snapshot& start, Rng& rng, Snapshot* inte
       // Towards the robot only when there is room before the desk's front edge.
       const double centre[3] = {0.0, M_PI, -M_PI / 2};
       const double a = centre[rng.Below(b.y() > -0.08 ? 3 : 2)] + rng.Uniform(-0.4, 0.4);
-      add(PushBlock(start, Eigen::Vector2d(std::cos(a), std::sin(a)), 0.14, 1.6 * speed, rng, kDeskTopZ + 0.095));
+      // A faster push slides the block instead of tipping it: the knock keeps its own pace.
+      add(PushBlock(start, Eigen::Vector2d(std::cos(a), std::sin(a)), 0.14, 1.6 * speed / kExpertPace, rng, kDeskTopZ + 0.095));
       break;
     }
     case Task::kPushRed:

@@ -32,7 +32,7 @@ const std::vector<std::string>& Operator::Repertoire() {
       "press_button", "press_button_twice", "pick_place_desk", "lift_and_hold", "put_in_shelf",
       "put_in_drawer", "sweep_into_drawer", "push_block", "rotate_block", "knock_over", "drop_block",
       "door_with_block", "pull_from_shelf", "push_in_shelf", "pick_from_drawer", "grab_anywhere", "stand_up",
-      "lift_upright", "place_by_drawer", "fidget"};
+      "lift_upright", "place_by_drawer", "turn_block", "fidget"};
   return r;
 }
 
@@ -125,7 +125,7 @@ prim::Path Operator::Next(const Snapshot& s, Rng& rng, std::string* behaviour, c
                    return p;
                  }});
     c.push_back({"put_in_shelf", 1.6 * block_w, [&] { return carry(ShelfSpot(rng), GraspYaw(s), 0.98); }});
-    c.push_back({"put_in_drawer", drawer > 0.85 ? 3.0 * block_w : 0.0, [&] {
+    c.push_back({"put_in_drawer", drawer > 0.85 ? 4.0 * block_w : 0.0, [&] {
                    const double front = kDrawerMinYClosed - drawer * kDrawerTravelM;
                    const Eigen::Vector3d to(rng.Uniform(0.20, 0.32), front + 0.065 + rng.Uniform(0, 0.02),
                                             kDrawerBottomZ + kBlockHalfShort + 0.01);
@@ -150,10 +150,16 @@ prim::Path Operator::Next(const Snapshot& s, Rng& rng, std::string* behaviour, c
                    const double z = BlockUpright(s) ? kDeskTopZ + rng.Uniform(0.03, 0.09) : kFlatZ + 0.002;
                    return PushBlock(aim(s), dir, dist, speed, rng, z);
                  }});
-    c.push_back({"rotate_block", BlockFlat(s) ? 2.0 * block_w : 0.0, [&] {
+    c.push_back({"rotate_block", BlockFlat(s) ? 2.6 * block_w : 0.0, [&] {
                    // Either way, by anything from a third of a turn to a little over a quarter.
                    const double a = (rng.Bernoulli(0.5) ? 1 : -1) * rng.Uniform(0.7, 2.0);
                    return RotateBlock(aim(s), a, speed, rng);
+                 }});
+    // Turn the block about a quarter either way, gripped off its centre (the experts grip it at
+    // the centre and turn exactly 90 degrees).
+    c.push_back({"turn_block", BlockFlat(s) ? 1.5 * block_w : 0.0, [&] {
+                   const double a = (rng.Bernoulli(0.5) ? 1 : -1) * rng.Uniform(1.2, 1.8);
+                   return RotateBlock(offgrip(s), a, speed, rng);
                  }});
     c.push_back({"knock_over", BlockUpright(s) ? 2.5 * block_w : 0.0, [&] {
                    // Any direction but into the cabinet, at a varying height and push length.
@@ -162,7 +168,7 @@ prim::Path Operator::Next(const Snapshot& s, Rng& rng, std::string* behaviour, c
                                     speed * rng.Uniform(1.0, 1.8), rng, kDeskTopZ + rng.Uniform(0.075, 0.1));
                  }});
     // Stand a flat block on its end, where it lies or somewhere else on the desk.
-    c.push_back({"stand_up", on_desk && BlockFlat(s) ? 2.2 : 0.0, [&] {
+    c.push_back({"stand_up", on_desk && BlockFlat(s) ? 1.6 : 0.0, [&] {
                    const Eigen::Vector2d where = rng.Bernoulli(0.5)
                        ? Eigen::Vector2d(b.x() + rng.Uniform(-0.05, 0.05), b.y() + rng.Uniform(-0.03, 0.03))
                        : Eigen::Vector2d(rng.Uniform(-0.3, 0.3), rng.Uniform(-0.13, -0.04));

@@ -13,7 +13,7 @@ robot::Action PlayGenerator::Next(const physics::State& s, Rng& rng) {
     static const char* kBlockBehaviours[] = {"pick_place_desk", "lift_and_hold", "put_in_shelf", "put_in_drawer",
                                              "sweep_into_drawer", "push_block", "rotate_block", "knock_over",
                                              "drop_block", "door_with_block", "pull_from_shelf", "pick_from_drawer",
-                                             "grab_anywhere", "stand_up", "lift_upright", "place_by_drawer"};
+                                             "grab_anywhere", "stand_up", "lift_upright", "place_by_drawer", "turn_block"};
     std::string retry;
     // Left where it was: moved less than 1 cm and turned less than 0.2 rad (a rotation in place
     // or standing the block up where it lies is not a failure).
