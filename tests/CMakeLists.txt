@@ -26,6 +26,14 @@ pg_test(test_physics physics/state_test.cpp physics/determinism_test.cpp physics
 pg_test(test_robot robot/arm_test.cpp robot/control_test.cpp)
 pg_test(test_tasks tasks/checker_test.cpp tasks/grasp_test.cpp tasks/opposite_test.cpp tasks/events_test.cpp tasks/button_goal_test.cpp)
 target_link_libraries(test_tasks PRIVATE pg_tasks pg_policy)
+# pg-coverage --tasks on a short play run: the report finds events (counting rule: tests/tasks/events_test.cpp).
+set(PG_TASKS_PLAY ${CMAKE_CURRENT_BINARY_DIR}/tasks_play.h5)
+add_test(NAME coverage_tasks_play
+  COMMAND pg-collect play --minutes 3 --slot-minutes 3 --seed 5 --threads 1 --out ${PG_TASKS_PLAY})
+set_tests_properties(coverage_tasks_play PROPERTIES FIXTURES_SETUP pg_tasks_play)
+add_test(NAME coverage_tasks_report COMMAND pg-coverage --tasks ${PG_TASKS_PLAY})
+set_tests_properties(coverage_tasks_report PROPERTIES FIXTURES_REQUIRED pg_tasks_play
+  PASS_REGULAR_EXPRESSION "play, 3.0 minutes.*push_(red|green|blue) +[1-9].*tasks below 10 events per hour: ([0-9]|10)[^0-9]")
 pg_test(test_apps apps/pg_sim_test.cpp apps/common_test.cpp apps/pg_collect_test.cpp)
 target_link_libraries(test_apps PRIVATE pg_apps_common pg_rollout)
 
