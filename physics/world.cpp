@@ -184,6 +184,15 @@ struct World::Impl {
   std::vector<scene::LinkRef> object_link;  // per collision object
   std::vector<double> button_travel;
   std::vector<int> button_dof;
+  // Finger joints with a hard stop: position, velocity limits (see World::Step).
+  struct Stop {
+    btMultiBody* mb;
+    int link;
+    double lower, upper;
+  };
+  std::vector<Stop> stops;
+  btAlignedObjectArray<btQuaternion> scratch_q;
+  btAlignedObjectArray<btVector3> scratch_v;
 
   btCollisionShape* MakeShape(const scene::Shape& s, const Eigen::Isometry3d& in_com) {
     const bool identity = in_com.isApprox(Eigen::Isometry3d::Identity(), 1e-12);
@@ -393,14 +402,19 @@ World::World(std::shared_ptr<const Model> model) : model_(std::move(model)), imp
         I.objects.push_back(std::move(col));
         I.object_link.push_back({static_cast<int>(bi), moving[k]});
       }
-      // Joint limits for the passive joints. Motor-driven joints get targets inside their
-      // limits (IK clamps, action bounds) and need no limit rows, which are costly on the arm.
+      // Joint limits for the passive joints and the fingers. The arm's motor-driven joints get
+      // targets inside their limits (IK clamps) and need no limit rows, which are costly there.
+      // The fingers do need them: their motor targets are inside the limits too, but a grasped
+      // or pushed object and the coupling between two different finger commands push them
+      // past it (without limits they read from -0.14 m to 0.19 m in random data), and the two
+      // fingers, links of one body, do not collide with each other.
       for (size_t k = 0; k < moving.size(); ++k) {
         const scene::Link& l = body.links[moving[k]];
         if (l.dof < 0) continue;
-        bool driven = false;
+        bool driven = false, finger = false;
         for (const auto& mo : m.motors) driven |= mo.joint.body == static_cast<int>(bi) && mo.joint.link == moving[k];
-        if (driven) continue;
+        for (const auto& f : m.robot.fingers) finger |= f.body == static_cast<int>(bi) && f.link == moving[k];
+        if (driven && !finger) continue;
         auto lim = std::make_unique<btMultiBodyJointLimitConstraint>(mb.get(), static_cast<int>(k), l.lower, l.upper);
         w.addMultiBodyConstraint(lim.get());
         I.constraints.push_back(std::move(lim));
@@ -441,6 +455,10 @@ World::World(std::shared_ptr<const Model> model) : model_(std::move(model)), imp
     gear->setMaxAppliedImpulse(cp.max_force * m.dt());
     w.addMultiBodyConstraint(gear.get());
     I.constraints.push_back(std::move(gear));
+  }
+  for (const auto& f : m.robot.fingers) {
+    const scene::Link& l = m.link(f);
+    I.stops.push_back({I.link_mb[f.body][f.link], I.mb_link[f.body][f.link], l.lower, l.upper});
   }
   for (const auto& bt : m.buttons) {
     const scene::Link& l = m.link(bt.joint);
@@ -677,6 +695,32 @@ void World::Step() {
     d.mb->addJointTorque(d.link, -(bt.spring * q + bt.preload) - bt.damping * v);
   }
   I.world->stepSimulation(m.dt(), 0, m.dt());
+  // Hard stops on the fingers. Their limit rows hold in ordinary use, but when the hand is
+  // jammed into the desk or an object a contact (solved after the limits, with no force bound)
+  // can push a finger several millimetres past its stop. Put it back on the stop, drop the
+  // velocity that points outwards, and move its colliders with it: an inelastic end stop.
+  bool moved = false;
+  for (const auto& st : I.stops) {
+    const double q = st.mb->getJointPos(st.link), v = st.mb->getJointVel(st.link);
+    if (q < st.lower) {
+      st.mb->setJointPos(st.link, st.lower);
+      if (v < 0) st.mb->setJointVel(st.link, 0.0);
+      moved = true;
+    } else if (q > st.upper) {
+      st.mb->setJointPos(st.link, st.upper);
+      if (v > 0) st.mb->setJointVel(st.link, 0.0);
+      moved = true;
+    }
+  }
+  if (moved) {
+    for (auto& mb : I.multibodies) {
+      bool has_stop = false;
+      for (const auto& st : I.stops) has_stop |= st.mb == mb.get();
+      if (!has_stop) continue;
+      mb->forwardKinematics(I.scratch_q, I.scratch_v);
+      mb->updateCollisionObjectWorldTransforms(I.scratch_q, I.scratch_v);
+    }
+  }
   ++aux_.step;
   for (size_t b = 0; b < m.buttons.size(); ++b) {
     const auto& d = I.dofs[I.button_dof[b]];
