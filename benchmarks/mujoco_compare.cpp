@@ -206,6 +206,8 @@ struct Round {
 int main(int argc, char** argv) {
   int rounds = 5, max_steps = -1;
   bool bullet_only = false;
+  std::string scene = pg::scene::DefaultScenePath();
+  double mujoco_hz = 240;  // MuJoCo's physics rate (the anchor in NOTES.md); ours is in the scene
   std::string mjcf = std::string(PG_SOURCE_DIR) + "/benchmarks/playground_mujoco.xml", write;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -220,15 +222,18 @@ int main(int argc, char** argv) {
     else if (a == "--steps") max_steps = std::stoi(next());
     else if (a == "--bullet-only") bullet_only = true;
     else if (a == "--mjcf") mjcf = next();
+    else if (a == "--scene") scene = next();
+    else if (a == "--mujoco-hz") mujoco_hz = std::stod(next());
     else if (a == "--write-mjcf") write = next();
     else {
       std::fprintf(stderr,
-                   "usage: mujoco_compare [--rounds N=5] [--steps N (default: the whole tour)] [--bullet-only] [--mjcf FILE]\n"
+                   "usage: mujoco_compare [--rounds N=5] [--steps N (default: the whole tour)] [--bullet-only] [--mjcf FILE] [--scene FILE]\n"
+                   "                      [--mujoco-hz HZ=240, MuJoCo's physics rate, a multiple of the control rate]\n"
                    "       mujoco_compare --write-mjcf FILE\n");
       return a == "--help" || a == "-h" ? 0 : 2;
     }
   }
-  auto model = pg::scene::LoadModel(pg::scene::DefaultScenePath());
+  auto model = pg::scene::LoadModel(scene);
   if (!write.empty()) {
     std::ofstream(write) << MakeMjcf(*model);
     std::printf("wrote %s\n", write.c_str());
@@ -262,6 +267,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "%s: %s\n", mjcf.c_str(), err);
       return 2;
     }
+    mm->opt.timestep = 1.0 / mujoco_hz;
     md = mj_makeData(mm);
     for (const auto& b : model->bodies)
       for (const auto& l : b.links) {
@@ -282,6 +288,7 @@ int main(int argc, char** argv) {
     mj_forward(mm, md);
   };
 
+  const int mj_substeps = static_cast<int>(std::lround(mujoco_hz / model->control_hz));
   pg::physics::World world(model);
   Round bullet, mujoco;
   double mj_contacts = 0, mj_final_block_z = 0;
@@ -297,7 +304,7 @@ int main(int argc, char** argv) {
     int64_t contacts = 0;
     for (size_t t = 0; t < n; ++t) {
       for (int i = 0; i < mm->nu; ++i) md->ctrl[i] = targets[t][i];
-      for (int k = 0; k < model->substeps; ++k) mj_step(mm, md);
+      for (int k = 0; k < mj_substeps; ++k) mj_step(mm, md);
       contacts += md->ncon;
     }
     mujoco.cpu = std::min(mujoco.cpu, (CpuNow() - c0) / n);
@@ -309,12 +316,12 @@ int main(int argc, char** argv) {
   const pg::physics::State end = world.GetState();
   size_t bt_contacts = 0;
   for (const auto& mf : end.manifolds) bt_contacts += mf.points.size();
-  std::printf("control steps per round: %zu (tour), %d physics steps each, best of %d rounds\n", n, model->substeps, rounds);
-  std::printf("bullet : %7.1f us CPU  %7.1f us wall per control step (%d solver iterations, residual %g)\n", bullet.cpu * 1e6,
-              bullet.wall * 1e6, model->solver_iterations, model->solver_residual);
+  std::printf("control steps per round: %zu (tour at %g Hz), best of %d rounds\n", n, model->control_hz, rounds);
+  std::printf("bullet : %7.1f us CPU  %7.1f us wall per control step (%d x %g Hz physics steps, %d solver iterations, residual %g)\n",
+              bullet.cpu * 1e6, bullet.wall * 1e6, model->substeps, model->physics_hz, model->solver_iterations, model->solver_residual);
   if (!bullet_only) {
-    std::printf("mujoco : %7.1f us CPU  %7.1f us wall per control step (MuJoCo %d, Newton, %.1f contacts per step on average, block ends at z %.3f)\n",
-                mujoco.cpu * 1e6, mujoco.wall * 1e6, mj_version(), mj_contacts, mj_final_block_z);
+    std::printf("mujoco : %7.1f us CPU  %7.1f us wall per control step (%d x %g Hz, MuJoCo %d, Newton, %.1f contacts on average, block ends at z %.3f)\n",
+                mujoco.cpu * 1e6, mujoco.wall * 1e6, mj_substeps, mujoco_hz, mj_version(), mj_contacts, mj_final_block_z);
     std::printf("ratio bullet/mujoco: %.2f (CPU)  %.2f (wall)\n", bullet.cpu / mujoco.cpu, bullet.wall / mujoco.wall);
     mj_deleteData(md);
     mj_deleteModel(mm);

@@ -415,6 +415,7 @@ World::World(std::shared_ptr<const Model> model) : model_(std::move(model)), imp
         for (const auto& mo : m.motors) driven |= mo.joint.body == static_cast<int>(bi) && mo.joint.link == moving[k];
         for (const auto& f : m.robot.fingers) finger |= f.body == static_cast<int>(bi) && f.link == moving[k];
         if (driven && !finger) continue;
+        I.stops.push_back({mb.get(), static_cast<int>(k), l.lower, l.upper});
         auto lim = std::make_unique<btMultiBodyJointLimitConstraint>(mb.get(), static_cast<int>(k), l.lower, l.upper);
         w.addMultiBodyConstraint(lim.get());
         I.constraints.push_back(std::move(lim));
@@ -455,10 +456,6 @@ World::World(std::shared_ptr<const Model> model) : model_(std::move(model)), imp
     gear->setMaxAppliedImpulse(cp.max_force * m.dt());
     w.addMultiBodyConstraint(gear.get());
     I.constraints.push_back(std::move(gear));
-  }
-  for (const auto& f : m.robot.fingers) {
-    const scene::Link& l = m.link(f);
-    I.stops.push_back({I.link_mb[f.body][f.link], I.mb_link[f.body][f.link], l.lower, l.upper});
   }
   for (const auto& bt : m.buttons) {
     const scene::Link& l = m.link(bt.joint);
@@ -695,31 +692,26 @@ void World::Step() {
     d.mb->addJointTorque(d.link, -(bt.spring * q + bt.preload) - bt.damping * v);
   }
   I.world->stepSimulation(m.dt(), 0, m.dt());
-  // Hard stops on the fingers. Their limit rows hold in ordinary use, but when the hand is
-  // jammed into the desk or an object a contact (solved after the limits, with no force bound)
-  // can push a finger several millimetres past its stop. Put it back on the stop, drop the
-  // velocity that points outwards, and move its colliders with it: an inelastic end stop.
-  bool moved = false;
+  // Hard end stops on every limited joint (fingers, door, drawer, buttons). The limit rows hold
+  // in ordinary use, but when the hand is jammed into the desk, an object or a handle, a contact
+  // (solved after the limits, with no force bound) can push a joint several millimetres past its
+  // stop. Put it back on the stop, drop the velocity that points outwards and move the link
+  // colliders with it: an inelastic end stop. Depends only on the state, so restore stays exact.
+  btMultiBody* moved = nullptr;
   for (const auto& st : I.stops) {
     const double q = st.mb->getJointPos(st.link), v = st.mb->getJointVel(st.link);
-    if (q < st.lower) {
-      st.mb->setJointPos(st.link, st.lower);
-      if (v < 0) st.mb->setJointVel(st.link, 0.0);
-      moved = true;
-    } else if (q > st.upper) {
-      st.mb->setJointPos(st.link, st.upper);
-      if (v > 0) st.mb->setJointVel(st.link, 0.0);
-      moved = true;
+    if (q >= st.lower && q <= st.upper) continue;
+    st.mb->setJointPos(st.link, q < st.lower ? st.lower : st.upper);
+    if (q < st.lower ? v < 0 : v > 0) st.mb->setJointVel(st.link, 0.0);
+    if (moved && moved != st.mb) {
+      moved->forwardKinematics(I.scratch_q, I.scratch_v);
+      moved->updateCollisionObjectWorldTransforms(I.scratch_q, I.scratch_v);
     }
+    moved = st.mb;
   }
   if (moved) {
-    for (auto& mb : I.multibodies) {
-      bool has_stop = false;
-      for (const auto& st : I.stops) has_stop |= st.mb == mb.get();
-      if (!has_stop) continue;
-      mb->forwardKinematics(I.scratch_q, I.scratch_v);
-      mb->updateCollisionObjectWorldTransforms(I.scratch_q, I.scratch_v);
-    }
+    moved->forwardKinematics(I.scratch_q, I.scratch_v);
+    moved->updateCollisionObjectWorldTransforms(I.scratch_q, I.scratch_v);
   }
   ++aux_.step;
   for (size_t b = 0; b < m.buttons.size(); ++b) {
