@@ -45,8 +45,8 @@ std::string LoadError(const std::string& scene) {
 TEST_CASE("the shipped scene loads with the expected structure", "[scene]") {
   const auto m = test::ShippedModel();
   CHECK(m->bodies.size() == 5);
-  CHECK(m->substeps == 8);
-  CHECK(m->dt() == Approx(1.0 / 240));
+  CHECK(m->substeps == 4);
+  CHECK(m->dt() == Approx(1.0 / 120));
   CHECK(m->robot.arm.size() == 7);
   CHECK(m->buttons.size() == 3);
   CHECK(m->num_free == 1);
@@ -103,7 +103,7 @@ TEST_CASE("scene file errors name the line", "[scene][bad-input]") {
   d.Edit("playground.scene", "motor robot:joint3", "motor robot:joint33");
   CHECK(LoadError(d.scene()).find("no joint or link 'robot:joint33'") != std::string::npos);
   ModelCopy f;
-  f.Edit("playground.scene", "physics_hz 240", "physics_hz 250");
+  f.Edit("playground.scene", "physics_hz 120", "physics_hz 125");
   CHECK(LoadError(f.scene()).find("whole multiple") != std::string::npos);
 }
 
