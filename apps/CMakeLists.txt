@@ -8,7 +8,14 @@ function(pg_app name src)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 endfunction()
 
-pg_app(pg-sim pg_sim.cpp pg_rollout pg_render)
+# pg-sim without the renderer: OSMesa (LLVM) and OpenCV (ffmpeg, gdal, ...) cost ~0.5 s of dynamic
+# linking at every start. Runs with --video/--frames are handed over (exec, before main) to
+# pg-sim-render, the same source linked with the renderer. See apps/sim_light/.
+pg_app(pg-sim pg_sim.cpp pg_rollout)
+target_sources(pg-sim PRIVATE sim_light/forward.cpp)
+target_include_directories(pg-sim BEFORE PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/sim_light)
+pg_app(pg-sim-render pg_sim.cpp pg_rollout pg_render)
+add_dependencies(pg-sim pg-sim-render)
 pg_app(pg-collect pg_collect.cpp pg_rollout pg_render)
 pg_app(pg-render pg_render.cpp pg_rollout pg_render)
 pg_app(pg-coverage pg_coverage.cpp pg_coverage)
