@@ -20,7 +20,7 @@ Fixture& F() {
   return f;
 }
 
-// One 30 Hz control step: IK + motor targets + 8 physics steps, cycling through the tour.
+// One 30 Hz control step: IK + motor targets + Model::substeps physics steps, cycling through the tour.
 void BM_ControlStep(benchmark::State& st) {
   auto& f = F();
   pg::physics::World world(f.model);
@@ -36,7 +36,7 @@ void BM_ControlStep(benchmark::State& st) {
 }
 BENCHMARK(BM_ControlStep)->Unit(benchmark::kMicrosecond)->MinTime(3.0);
 
-// One 240 Hz physics step (motor targets set once per 8 steps, as in a control step).
+// One physics step of Model::dt() (motor targets set once per control step, as in a control step).
 void BM_PhysicsStep(benchmark::State& st) {
   auto& f = F();
   pg::physics::World world(f.model);
