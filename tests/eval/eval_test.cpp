@@ -51,7 +51,7 @@ TEST_CASE("pg-eval: the demo's own actions replayed from its stored start pass e
     CHECK(fs::exists(dir.path / f));
 }
 
-TEST_CASE("pg-eval: identical records for every thread count; shards merged equal one run; a job re-runs exactly",
+TEST_CASE("pg-eval: identical records for every thread count, shards merged equal one run, a job re-runs exactly",
           "[eval][determinism]") {
   test::TempDir dir;
   const std::string common = "--models builtin:random builtin:replay --tasks " + Experts() + " --horizon 40 --levels 0 0.1";

@@ -96,7 +96,7 @@ TEST_CASE("Each method overfits a tiny dataset: the action NLL falls at least 2x
   }
 }
 
-TEST_CASE("Same seed -> identical weights; another seed -> different; save -> load gives identical outputs") {
+TEST_CASE("Same seed -> identical weights, another seed -> different, and save -> load gives identical outputs") {
   Data& d = Shared();
   const Run a = TrainTiny(d.dir.path, "det_a", Method::kLmp, d.play, 30, 5);
   const Run b = TrainTiny(d.dir.path, "det_b", Method::kLmp, d.play, 30, 5);

@@ -85,7 +85,7 @@ TEST_CASE("OrderedParallel: input order for every thread count, bounded window, 
   }
 }
 
-TEST_CASE("Env: reset from a State and from its bytes agree; Step is Controller::Step", "[rollout][env]") {
+TEST_CASE("Env: reset from a State and from its bytes agree, and Step is Controller::Step", "[rollout][env]") {
   rollout::Env env(test::ShippedModel());
   physics::World w(test::ShippedModel());
   Rng rng(4);
@@ -144,7 +144,7 @@ TEST_CASE("the collector's expert protocol: experts solve their tasks, demos fai
   CHECK(all_ok >= all - 2);
 }
 
-TEST_CASE("RunEpisodes: identical results for every thread count; one episode re-run alone gives its hash", "[rollout][determinism]") {
+TEST_CASE("RunEpisodes: identical results for every thread count, and one episode re-run alone gives its hash", "[rollout][determinism]") {
   physics::World scratch(test::ShippedModel());
   std::vector<EpisodeSpec> specs;
   const std::vector<tasks::Task> ts = {tasks::Task::kPushBlue, tasks::Task::kOpenDrawer, tasks::Task::kGraspFlat,
