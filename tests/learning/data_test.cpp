@@ -29,7 +29,11 @@ TEST_CASE("Windows never cross an episode boundary and cover every start") {
     REQUIRE(w.start >= 0);
     REQUIRE(w.start + w.length <= lengths[w.episode]);  // inside its episode
     REQUIRE(lengths[w.episode] >= kappa);
-    if (kappa == 32) starts_at_32.insert({w.episode, w.start});
+  }
+  for (int i = 0; i < 3000; ++i) {
+    const Window w = ws.Draw(rng, 32);
+    REQUIRE(w.start + 32 <= lengths[w.episode]);
+    starts_at_32.insert({w.episode, w.start});
   }
   CHECK(kappas.size() == 41);  // every kappa in [8, 48]
   // kappa = 32 fits episodes 0 (9 starts), 2 (69), 3 (2), 4 (33): 113 starts, all seen.

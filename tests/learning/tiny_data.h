@@ -107,7 +107,8 @@ inline void WriteTinyExpert(const std::string& path, int tasks = 3, int per_task
   int id = 0;
   for (int t = 0; t < tasks; ++t)
     for (int i = 0; i <= per_task; ++i) {
-      eps.push_back(TinyEpisode("demo_" + std::to_string(id++), n, 200 + id, t, 0));
+      const int k = id++;
+      eps.push_back(TinyEpisode("demo_" + std::to_string(k), n, 201 + k, t, 0));
       m[i < per_task ? "train" : "val"].push_back(eps.back().name);
     }
   dataset::WriteDataset(path, TinyInfo("expert"), eps, m);
