@@ -76,6 +76,7 @@ void DrawCurve(const std::vector<CurvePoint>& pts, const std::string& title, con
       if (!std::isfinite(v)) continue;
       cv::Point q(X(p.step), Y(v));
       if (prev.x >= 0) cv::line(img, prev, q, s.col, 2, cv::LINE_AA);
+      if (pts.size() < 60) cv::circle(img, q, 3, s.col, cv::FILLED, cv::LINE_AA);
       prev = q;
     }
     cv::line(img, {W - R - 190, T + 18 + 20 * li}, {W - R - 160, T + 18 + 20 * li}, s.col, 2);
