@@ -35,7 +35,7 @@ if [ $full -eq 1 ]; then
 else
   out=${out:-runs/main}
   play_min=60; demos=20; val=5; test=10
-  steps_lmp=${PG_STEPS_LMP:-1500}; steps_gcbc=${PG_STEPS_GCBC:-1500}; steps_bc=${PG_STEPS_BC:-150}; steps_mtbc=${PG_STEPS_MTBC:-1500}
+  steps_lmp=${PG_STEPS_LMP:-1000}; steps_gcbc=${PG_STEPS_GCBC:-800}; steps_bc=${PG_STEPS_BC:-80}; steps_mtbc=${PG_STEPS_MTBC:-800}
   lmp_seeds="1"; levels="0 0.1 0.2 0.3 0.4"; ablation=""
 fi
 mkdir -p "$out"
