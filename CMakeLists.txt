@@ -31,6 +31,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 
 option(PG_BUILD_TESTS "Build the tests" ON)
 option(PG_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(PG_FUZZ "Build the libFuzzer harnesses (clang; see scripts/fuzz.sh)" OFF)
 
 set(PG_MODELS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/models")
 
@@ -48,6 +49,9 @@ add_subdirectory(apps)      # the command-line programs
 if(PG_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(PG_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 if(PG_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)

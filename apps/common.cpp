@@ -36,9 +36,9 @@ std::vector<robot::Action> ReadActionCsv(const std::string& path) {
       char* end = nullptr;
       const double v = std::strtod(field.c_str(), &end);
       if (field.empty() || end != field.c_str() + field.size())
-        Fail(where, "column " + std::to_string(col + 1) + " (" + robot::kActionNames[col] + "): '" + field + "' is not a number");
+        Fail(where, "column " + std::to_string(col + 1) + " (" + robot::kActionNames[col] + "): '" + Cite(field) + "' is not a number");
       if (!std::isfinite(v))
-        Fail(where, "column " + std::to_string(col + 1) + " (" + robot::kActionNames[col] + "): " + field + " is not finite");
+        Fail(where, "column " + std::to_string(col + 1) + " (" + robot::kActionNames[col] + "): '" + Cite(field) + "' is not finite");
       a[col++] = v;
       if (comma == std::string::npos) break;
       pos = comma + 1;
@@ -70,10 +70,10 @@ int Main(const char* app, int (*body)(int, char**), int argc, char** argv) {
   try {
     return body(argc, argv);
   } catch (const Error& e) {
-    std::fprintf(stderr, "%s: error: %s\n", app, e.what());
+    std::fprintf(stderr, "%s: error: %s\n", app, OneLine(e.what()).c_str());
     return 2;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s: error: %s\n", app, e.what());
+    std::fprintf(stderr, "%s: error: %s\n", app, OneLine(e.what()).c_str());
     return 2;
   }
 }

@@ -3,6 +3,7 @@
 // Every unit of work (one expert attempt, one play or random slot) has its own seed derived from
 // --seed, runs in its own World, and is stored in a fixed order, so the file is bit-identical for
 // every --threads.
+#include <filesystem>
 #include <algorithm>
 #include <atomic>
 #include <cstdio>
@@ -100,7 +101,10 @@ dataset::Episode WithImages(const Worker& w, std::vector<uint8_t>* rgb, dataset:
 // cannot change the data, and keeping it would make files from different thread counts differ.
 std::string ConfigJson(const std::string& kind, const Common& c, const std::vector<std::pair<std::string, std::string>>& extra) {
   std::ostringstream s;
-  s << "{\"command\": " << apps::JsonString("pg-collect " + kind) << ", \"scene\": " << apps::JsonString(c.scene)
+  // The scene relative to the models root (its directory), not a path of this machine; the
+  // dataset's model_hash identifies the model.
+  s << "{\"command\": " << apps::JsonString("pg-collect " + kind) << ", \"scene\": "
+    << apps::JsonString(std::filesystem::path(c.scene).filename().string())
     << ", \"seed\": " << c.seed << ", \"keyframe_every\": " << c.keyframe_every;
   for (const auto& [k, v] : extra) s << ", " << apps::JsonString(k) << ": " << v;
   s << ", \"git\": " << apps::JsonString(apps::GitHash()) << "}";
@@ -308,38 +312,38 @@ int CollectMain(int argc, char** argv) {
     sub->add_option("--out", c.out, "Output HDF5 file")->required();
     sub->add_option("--seed", c.seed, "Seed of everything random")->capture_default_str();
     sub->add_option("--threads", c.threads, "Worker threads (the output does not depend on it)")
-        ->capture_default_str()->check(CLI::Range(1, 256));
+        ->capture_default_str()->check(apps::Int(1, 256));
     sub->add_option("--scene", c.scene, "Scene file")->capture_default_str();
     sub->add_option("--keyframe-every", c.keyframe_every, "Control steps between stored simulator states")
-        ->capture_default_str()->check(CLI::Range(1, 1000000));
+        ->capture_default_str()->check(apps::Int(1, 1000000));
     sub->add_option("--obs", c.obs, "Observations: state, or rgb = state plus obs/rgb camera images (the same bytes as "
                     "pg-render on a state file; images stay in memory until the file is written, 49 KB per step at 128)")
         ->capture_default_str()->check(CLI::IsMember({"state", "rgb"}));
     sub->add_option("--size", c.size, "Image height and width for --obs rgb")->capture_default_str()
-        ->check(CLI::Range(1, 4096));
+        ->check(apps::Int(1, 4096));
   };
   int demos = 100, val = 10, test = 10, max_factor = 3;
   std::string only;
   auto* expert = app.add_subcommand("expert", "Expert demonstrations of the 18 tasks from narrow start states");
   common(expert);
-  expert->add_option("--demos", demos, "Training demos per task")->capture_default_str()->check(CLI::NonNegativeNumber);
-  expert->add_option("--val", val, "Validation demos per task")->capture_default_str()->check(CLI::NonNegativeNumber);
-  expert->add_option("--test", test, "Test demos per task")->capture_default_str()->check(CLI::NonNegativeNumber);
+  expert->add_option("--demos", demos, "Training demos per task")->capture_default_str()->check(apps::Int(0, 100000));
+  expert->add_option("--val", val, "Validation demos per task")->capture_default_str()->check(apps::Int(0, 100000));
+  expert->add_option("--test", test, "Test demos per task")->capture_default_str()->check(apps::Int(0, 100000));
   expert->add_option("--tasks", only, "Comma-separated task names (default: all 18)");
   expert->add_option("--max-attempts-factor", max_factor, "Give up on a task after this many attempts per needed demo")
-      ->capture_default_str()->check(CLI::Range(1, 100));
+      ->capture_default_str()->check(apps::Int(1, 100));
   double minutes = 10, slot_minutes = 10, min_segment = 2;
   auto* play = app.add_subcommand("play", "Continuous, unsegmented play by the scripted operator");
   common(play);
-  play->add_option("--minutes", minutes, "Collection time in minutes")->capture_default_str();
+  play->add_option("--minutes", minutes, "Collection time in minutes")->capture_default_str()->check(apps::Num(0.01, 10000));
   play->add_option("--slot-minutes", slot_minutes, "Length of the independently seeded slots the work is split into")
-      ->capture_default_str()->check(CLI::Range(0.1, 1e6));
+      ->capture_default_str()->check(apps::Num(0.1, 1e6));
   play->add_option("--min-segment-minutes", min_segment, "A lost block ends a segment only after this long")
-      ->capture_default_str()->check(CLI::Range(0.0, 1e6));
+      ->capture_default_str()->check(apps::Num(0.0, 1e6));
   auto* random = app.add_subcommand("random", "Actions drawn uniformly from the action bounds");
   common(random);
-  random->add_option("--minutes", minutes, "Collection time in minutes")->capture_default_str();
-  random->add_option("--slot-minutes", slot_minutes, "Episode length in minutes")->capture_default_str()->check(CLI::Range(0.1, 1e6));
+  random->add_option("--minutes", minutes, "Collection time in minutes")->capture_default_str()->check(apps::Num(0.01, 10000));
+  random->add_option("--slot-minutes", slot_minutes, "Episode length in minutes")->capture_default_str()->check(apps::Num(0.1, 1e6));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -41,9 +41,9 @@ int CoverageMain(int argc, char** argv) {
   app.add_option("datasets", files, "Dataset files (.h5) written by the collection tools")->required()->check(CLI::ExistingFile);
   app.add_option("--out", out, "Output directory (created if missing)")->required();
   app.add_option("--minutes", minutes, "Truncate every dataset at this much collection time (0 = no limit)")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
+      ->capture_default_str()->check(apps::Num(0, 1e7));
   app.add_option("--every", every, "Seconds of collection time between CSV rows / plot points")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()->check(apps::Num(0.1, 1e9));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -67,9 +67,11 @@ int CoverageMain(int argc, char** argv) {
       std::snprintf(buf, sizeof buf, ",%.4f,%lld\n", p.minutes, static_cast<long long>(p.cells));
       csv += CsvField(c.path) + "," + c.kind + buf;
     }
-  apps::WriteFileAtomic(out + "/coverage.csv", csv);
+  // The three files appear together or not at all (each written in full first, then renamed).
+  FileGroup outputs;
+  outputs.Add(out + "/coverage.csv", csv);
   const std::vector<uint8_t> png = dataset::PlotCoveragePng(curves);
-  apps::WriteFileAtomic(out + "/coverage.png", std::string(png.begin(), png.end()));
+  outputs.Add(out + "/coverage.png", std::string(png.begin(), png.end()));
   // The resolved run configuration, next to the results.
   std::string cfg = "{\"command\": \"pg-coverage\", \"datasets\": [";
   for (size_t i = 0; i < files.size(); ++i) {
@@ -78,7 +80,8 @@ int CoverageMain(int argc, char** argv) {
   std::snprintf(buf, sizeof buf, "], \"minutes\": %.17g, \"every_s\": %.17g, \"bins\": 10", minutes, every);
   cfg += buf;
   cfg += ", \"git\": " + apps::JsonString(apps::GitHash()) + "}\n";
-  apps::WriteFileAtomic(out + "/config.json", cfg);
+  outputs.Add(out + "/config.json", cfg);
+  outputs.Commit();
 
   // Summary at equal collection time: the shortest dataset's.
   double common = std::numeric_limits<double>::infinity();

@@ -66,10 +66,10 @@ int RenderMain(int argc, char** argv) {
                "The output is identical to the input plus obs/rgb (existing obs/rgb of the same size is\n"
                "rendered again), and identical for every --threads. Bad input exits 2."};
   app.add_option("file", opt.in, "Dataset (.h5) to render")->required();
-  app.add_option("--size", opt.size, "Image height and width in pixels")->capture_default_str()->check(CLI::Range(1, 4096));
+  app.add_option("--size", opt.size, "Image height and width in pixels")->capture_default_str()->check(apps::Int(1, 4096));
   app.add_option("--out", opt.out, "Output file (default: replace the input, atomically)");
   app.add_option("--threads", opt.threads, "Worker threads, each with its own World and Renderer (the output does "
-                 "not depend on it)")->capture_default_str()->check(CLI::Range(1, 256));
+                 "not depend on it)")->capture_default_str()->check(apps::Int(1, 256));
   app.add_option("--scene", opt.scene, "Scene file (its model must be the one the dataset was recorded with)")
       ->capture_default_str();
   try {

@@ -39,18 +39,18 @@ int RenderFrameMain(int argc, char** argv) {
                "Prints 'image-hash: <16 hex digits>' with --print-hash."};
   app.add_option("--scene", scene_path, "Scene file")->capture_default_str();
   app.add_option("--out,-o", out, "PNG file to write");
-  app.add_option("--size", size, "Square image size (pixels)")->capture_default_str()->check(CLI::Range(1, 8192));
-  app.add_option("--width", width, "Image width (overrides --size)")->check(CLI::Range(1, 8192));
-  app.add_option("--height", height, "Image height (overrides --size)")->check(CLI::Range(1, 8192));
+  app.add_option("--size", size, "Square image size (pixels)")->capture_default_str()->check(apps::Int(1, 8192));
+  app.add_option("--width", width, "Image width (overrides --size)")->check(apps::Int(1, 8192));
+  app.add_option("--height", height, "Image height (overrides --size)")->check(apps::Int(1, 8192));
   app.add_option("--script", script, "Run this built-in script first (tour, door, drawer, buttons, grasp)");
-  app.add_option("--steps", steps, "Control steps of --script to run (default: all)");
+  app.add_option("--steps", steps, "Control steps of --script to run (default: all)")->check(apps::Int(0, 1e9));
   app.add_option("--lights", lights, "Override the lamps: one 0/1 per button, e.g. 101");
-  app.add_option("--eye", eye, "Camera eye x y z (default: the model's)")->expected(3);
-  app.add_option("--target", target, "Camera target x y z (default: the model's)")->expected(3);
-  app.add_option("--fovy", fovy, "Camera vertical field of view, degrees (default: the model's)");
+  app.add_option("--eye", eye, "Camera eye x y z (default: the model's)")->expected(3)->check(apps::Num(-1000, 1000));
+  app.add_option("--target", target, "Camera target x y z (default: the model's)")->expected(3)->check(apps::Num(-1000, 1000));
+  app.add_option("--fovy", fovy, "Camera vertical field of view, degrees (default: the model's)")->check(apps::Num(1, 170));
   app.add_option("--strip", strip, "Tile N states evenly spaced over --script into one image")
-      ->check(CLI::Range(2, 64));
-  app.add_option("--cols", cols, "Images per row of --strip")->capture_default_str()->check(CLI::Range(1, 64));
+      ->check(apps::Int(2, 64));
+  app.add_option("--cols", cols, "Images per row of --strip")->capture_default_str()->check(apps::Int(1, 64));
   app.add_flag("--print-hash", print_hash, "Print the image hash");
   app.add_flag("--info", print_info, "Print GL version, renderer, triangles and draw calls");
   try {

@@ -138,18 +138,18 @@ int SimMain(int argc, char** argv) {
   actions->excludes(script);
   app.add_option("--seed", opt.seed, "Seed of the initial-state randomness")->capture_default_str();
   app.add_option("--perturb-ee", opt.perturb_ee, "Move the initial end effector by this many metres in a "
-                 "seeded random direction")->capture_default_str()->check(CLI::Range(0.0, 1.0));
-  app.add_option("--steps", opt.steps, "Run at most this many control steps (default: all)");
+                 "seeded random direction")->capture_default_str()->check(apps::Num(0.0, 1.0));
+  app.add_option("--steps", opt.steps, "Run at most this many control steps (default: all)")->check(apps::Int(0, 1e9));
   app.add_option("--hash-every", opt.hash_every, "Also print 'step <n> state-hash: <hex>' every K control steps")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
+      ->capture_default_str()->check(apps::Int(0, 1e9));
   app.add_flag("--print-obs", opt.print_obs, "Print the 19-d observation after every control step (CSV)");
   app.add_option("--check-restore", opt.check_restore, "Snapshot at control step K, run to the end, restore "
                  "(in place and into a fresh world), run again; exit 1 unless all endings are bit-identical")
-      ->check(CLI::NonNegativeNumber);
+      ->check(apps::Int(0, 1e9));
   app.add_option("--video", opt.video, "Render the initial state and every control step into this MP4 file");
   app.add_option("--frames", opt.frames, "Render the initial state and every control step into DIR/frame_NNNNNN.png");
   app.add_option("--size", opt.size, "Rendered image size in pixels (square)")->capture_default_str()
-      ->check(CLI::Range(1, 4096));
+      ->check(apps::Int(1, 4096));
   app.add_option("--write-actions", opt.write_actions, "Also write the action sequence to this CSV file "
                  "(e.g. to edit a built-in script)");
   auto* replay = app.add_option("--replay", opt.replay, "Dataset file (.h5): restore an episode's first keyframe "

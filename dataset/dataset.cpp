@@ -11,11 +11,14 @@
 
 #include <fcntl.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
+#include <csignal>
 #include <unistd.h>
 
 #include <H5Cpp.h>
 
 #include "core/error.h"
+#include "core/files.h"
 #include "core/hash.h"
 
 namespace pg::dataset {
@@ -170,6 +173,20 @@ herr_t InnermostError(unsigned n, const H5E_error2_t* err, void* out) {
   if (n == 0 && err && err->desc && *err->desc) *static_cast<std::string*>(out) = err->desc;
   return 0;
 }
+// HDF5 prints its error stack (HDF5-DIAG, dozens of lines) on every failure unless told not to.
+void QuietHdf5() {
+  H5::Exception::dontPrint();
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+}
+
+// The system's reason for a failed HDF5 write or close, e.g. "; No space left on device" (HDF5's
+// own message says only "file write failed"). Empty when errno holds nothing useful.
+std::string IoCause(int err) {
+  if (err == ENOSPC || err == EDQUOT || err == EIO || err == EROFS || err == EFBIG || err == EACCES || err == EPERM)
+    return std::string("; ") + std::strerror(err);
+  return "";
+}
+
 std::string Detail(const H5::Exception& e) {
   std::string inner;
   H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, InnermostError, &inner);  // upward: the innermost comes first
@@ -189,10 +206,10 @@ constexpr char kSealMagic[] = "PGDATASET1 ";
 void WriteUserBlock(const std::string& file, const std::string& text, const std::string& where) {
   std::string block(kUserBlock, '\0');
   block.replace(0, text.size(), text);
-  const int fd = ::open(file.c_str(), O_WRONLY);
-  const bool ok = fd >= 0 && ::pwrite(fd, block.data(), block.size(), 0) == static_cast<ssize_t>(block.size());
-  const std::string why = std::strerror(errno);
-  if (fd >= 0) ::close(fd);
+  const int fd = ::open(file.c_str(), O_WRONLY | O_CLOEXEC);
+  bool ok = fd >= 0 && ::pwrite(fd, block.data(), block.size(), 0) == static_cast<ssize_t>(block.size());
+  std::string why = std::strerror(errno);
+  if (fd >= 0 && ::close(fd) != 0 && ok) ok = false, why = std::strerror(errno);
   if (!ok) Fail(where, "cannot write the header of " + file + ": " + why);
 }
 
@@ -418,7 +435,7 @@ const Episode* Dataset::Find(const std::string& name) const {
 }
 
 void ValidateInfo(const DatasetInfo& info, const std::string& where) {
-  if (!Kinds().count(info.kind)) Fail(where, "kind: '" + info.kind + "' is not one of expert, play, random");
+  if (!Kinds().count(info.kind)) Fail(where, "kind: '" + Cite(info.kind) + "' is not one of expert, play, random");
   const std::string env = JsonChecker(info.env_json).Check();
   if (!env.empty()) Fail(where, "env_args: " + env);
   const std::string cfg = JsonChecker(info.config_json).Check();
@@ -433,7 +450,7 @@ void ValidateInfo(const DatasetInfo& info, const std::string& where) {
 
 void ValidateEpisode(const Episode& e, const std::string& where, const std::string& kind) {
   const int64_t n = e.num_samples;
-  if (!ValidName(e.name)) throw Error(where + ": '" + e.name + "' is not a valid episode name");
+  if (!ValidName(e.name)) throw Error(where + ": '" + Cite(e.name) + "' is not a valid episode name");
   if (n < 1) throw Error(where + ": num_samples is " + std::to_string(n) + ", expected at least 1");
   auto size = [&](size_t got, int64_t cols, const char* what) {
     if (got != static_cast<size_t>(n * cols))
@@ -493,10 +510,29 @@ struct DatasetWriter::Impl {
   bool open = false;
 };
 
+namespace {
+
+// After an I/O failure (e.g. ENOSPC) HDF5's state for the file is unreliable: a second close of a
+// file whose close failed crashes inside HDF5 (the destructors of H5::H5File and H5::Group would
+// retry it). The objects are therefore abandoned, never closed again: their ids are released from
+// the C++ wrappers' reach by leaking them, and the temporary file is removed. The leak is a few
+// hundred bytes once per failed run, which then exits.
+template <class Impl>
+void Abandon(std::unique_ptr<Impl>* impl) {
+  if (*impl) {
+    H5Eclear2(H5E_DEFAULT);
+    (*impl)->open = false;
+    impl->release();  // intentionally leaked: see above
+  }
+}
+
+}  // namespace
+
 DatasetWriter::DatasetWriter(const std::string& path, const DatasetInfo& info)
-    : path_(path), tmp_(path + ".tmp-" + std::to_string(::getpid())), kind_(info.kind), impl_(new Impl) {
-  H5::Exception::dontPrint();
+    : path_(path), tmp_(TempNameFor(path)), kind_(info.kind), impl_(new Impl) {
+  QuietHdf5();
   ValidateInfo(info, path);
+  RemoveStaleTemps(path);
   try {
     H5::FileCreatPropList fcpl;
     H5Pset_obj_track_times(fcpl.getId(), false);  // the root group
@@ -523,9 +559,12 @@ DatasetWriter::DatasetWriter(const std::string& path, const DatasetInfo& info)
     AttrStrings(d, "obs_names", info.obs_names);
     AttrStrings(d, "action_names", info.action_names);
   } catch (const H5::Exception& e) {
-    impl_.reset();
+    const int err = errno;
+    const std::string why = Detail(e) + IoCause(err);
+    if (impl_->open) Abandon(&impl_);
+    else impl_.reset();
     std::remove(tmp_.c_str());
-    Fail(path_, "cannot create " + tmp_ + " (" + Detail(e) + ")");
+    Fail(path_, "cannot create " + tmp_ + " (" + why + ")");
   }
 }
 
@@ -576,7 +615,11 @@ void DatasetWriter::Add(const Episode& e) {
     WriteArray(st, "bytes", all.data(), {all.size()});
     WriteArray(st, "offsets", offsets.data(), {offsets.size()});
   } catch (const H5::Exception& ex) {
-    throw Error(where + ": write failed (" + Detail(ex) + ")");
+    const int err = errno;
+    const std::string why = Detail(ex) + IoCause(err);
+    Abandon(&impl_);
+    std::remove(tmp_.c_str());
+    throw Error(where + ": write failed (" + why + ")");
   }
   names_.push_back(e.name);
   total_ += e.num_samples;
@@ -603,9 +646,18 @@ void DatasetWriter::Finish(const Masks& masks) {
     impl_->file.close();
     impl_->open = false;
   } catch (const H5::Exception& ex) {
-    Fail(path_, "write failed (" + Detail(ex) + ")");
+    const int err = errno;
+    const std::string why = Detail(ex) + IoCause(err);
+    Abandon(&impl_);  // never close again what failed to close
+    std::remove(tmp_.c_str());
+    Fail(path_, "write failed (" + why + ")");
   }
-  Seal(tmp_, path_);
+  try {
+    Seal(tmp_, path_);
+  } catch (const Error&) {
+    std::remove(tmp_.c_str());
+    throw;
+  }
   // Make the bytes durable before the name appears.
   const int fd = ::open(tmp_.c_str(), O_RDONLY);
   if (fd < 0 || ::fsync(fd) != 0) {
@@ -650,6 +702,12 @@ struct DatasetReader::Impl {
       const htri_t ex = H5Lexists(h5.getId(), sofar.c_str(), H5P_DEFAULT);
       if (ex < 0) Bad(sofar, "unreadable (truncated or damaged file?)");
       if (ex == 0) Bad(sofar, "missing");
+      // Only hard links: an external link would read another file's bytes (which the seal does
+      // not cover), a soft link another object than the one named.
+      H5L_info_t li;
+      if (H5Lget_info(h5.getId(), sofar.c_str(), &li, H5P_DEFAULT) < 0) Bad(sofar, "unreadable (truncated or damaged file?)");
+      if (li.type == H5L_TYPE_EXTERNAL) Bad(sofar, "is an external link to another file (refused: only self-contained files are read)");
+      if (li.type != H5L_TYPE_HARD) Bad(sofar, "is a soft or user-defined link (refused: only self-contained files are read)");
       const bool last = slash == path.size();
       H5O_info_t oi;
       if (H5Oget_info_by_name(h5.getId(), sofar.c_str(), &oi, H5P_DEFAULT) < 0)
@@ -658,6 +716,21 @@ struct DatasetReader::Impl {
       if (oi.type != want) Bad(sofar, want == H5O_TYPE_GROUP ? "expected a group, found another object" : "expected a dataset, found another object");
       pos = slash + 1;
     }
+  }
+
+  // A dataset whose data lives in this file: chunked, contiguous or compact, no external raw data
+  // files (H5Pset_external) and no virtual (VDS) mapping onto other files.
+  H5::DataSet Open(const std::string& path) const {
+    H5::DataSet d = h5.openDataSet(path);
+    const hid_t dcpl = H5Dget_create_plist(d.getId());
+    if (dcpl < 0) Bad(path, "unreadable (truncated or damaged file?)");
+    const int external = H5Pget_external_count(dcpl);
+    const H5D_layout_t layout = H5Pget_layout(dcpl);
+    H5Pclose(dcpl);
+    if (external != 0) Bad(path, "keeps its data in external files (refused: only self-contained files are read)");
+    if (layout != H5D_CHUNKED && layout != H5D_CONTIGUOUS && layout != H5D_COMPACT)
+      Bad(path, "is a virtual dataset or has an unknown layout (refused: only self-contained files are read)");
+    return d;
   }
 
   bool Exists(const std::string& path) const {
@@ -669,7 +742,7 @@ struct DatasetReader::Impl {
   template <class T>
   std::vector<T> Array(const std::string& path, Kind kind, std::vector<int64_t> want, std::vector<hsize_t>* got_dims = nullptr) const {
     Require(path, H5O_TYPE_DATASET);
-    H5::DataSet d = h5.openDataSet(path);
+    H5::DataSet d = Open(path);
     const H5::DataSpace sp = d.getSpace();
     std::vector<hsize_t> dims(sp.getSimpleExtentNdims());
     if (!dims.empty()) sp.getSimpleExtentDims(dims.data());
@@ -699,7 +772,7 @@ struct DatasetReader::Impl {
   // The dims of an obs/rgb dataset (uint8 n x H x W x 3), validated, without reading it.
   std::vector<hsize_t> ImageDims(const std::string& path, int64_t n) const {
     Require(path, H5O_TYPE_DATASET);
-    H5::DataSet d = h5.openDataSet(path);
+    H5::DataSet d = Open(path);
     const H5::DataSpace sp = d.getSpace();
     std::vector<hsize_t> dims(sp.getSimpleExtentNdims());
     if (!dims.empty()) sp.getSimpleExtentDims(dims.data());
@@ -713,7 +786,7 @@ struct DatasetReader::Impl {
 
   std::vector<std::string> StringArray(const std::string& path) const {
     Require(path, H5O_TYPE_DATASET);
-    H5::DataSet d = h5.openDataSet(path);
+    H5::DataSet d = Open(path);
     const H5::DataSpace sp = d.getSpace();
     if (sp.getSimpleExtentNdims() != 1) Bad(path, "expected a 1-D array of strings");
     const H5::DataType t = d.getDataType();
@@ -777,6 +850,13 @@ struct DatasetReader::Impl {
   }
 };
 
+namespace {
+
+// Refuses every external link traversal (a second line of defence behind Require's link check).
+herr_t RefuseExternalLink(const char*, const char*, const char*, const char*, unsigned*, hid_t, void*) { return -1; }
+
+}  // namespace
+
 void Seal(const std::string& file, const std::string& where) {
   uint64_t hash = 0, size = 0;
   if (!HashContent(file, &hash, &size)) Fail(where, "cannot read back " + file + " to seal it");
@@ -784,47 +864,59 @@ void Seal(const std::string& file, const std::string& where) {
                  where);
 }
 
-DatasetReader::DatasetReader(const std::string& path) : path_(path), impl_(new Impl) {
-  H5::Exception::dontPrint();
+DatasetReader::DatasetReader(const std::string& path) : DatasetReader(path, false) {}
+
+DatasetReader::DatasetReader(const std::string& path, bool unsealed_ok) : path_(path), impl_(new Impl) {
+  QuietHdf5();
   Impl& m = *impl_;
   m.file = path;
   struct stat st;
   if (::stat(path.c_str(), &st) != 0) Fail(path, std::string("cannot open: ") + std::strerror(errno));
   if (!S_ISREG(st.st_mode)) Fail(path, "not a regular file");
-  // The seal, if there is one (files from other programs have none: HDF5's checks only).
-  {
+  // The seal, for every file whatever its first bytes: HDF5 parses nothing that is not known to
+  // be a complete, unmodified file of ours (HDF5 1.10 crashes or loops on some damaged bytes).
+  // Files of other programs have no seal: ImportForeign() reads one in a child process.
+  if (!unsealed_ok) {
     std::string head(kUserBlock, '\0');
     FILE* f = std::fopen(path.c_str(), "rb");
     if (!f) Fail(path, std::string("cannot open: ") + std::strerror(errno));
     head.resize(std::fread(head.data(), 1, head.size(), f));
     std::fclose(f);
-    if (head.compare(0, std::strlen(kSealMagic), kSealMagic) == 0) {
-      const std::string line = head.substr(0, head.find_first_of("\n\0"));
-      char hex[17] = {0};
-      unsigned long long bytes = 0;
-      if (line == std::string(kSealMagic) + "unsealed")
-        Fail(path, "not a readable HDF5 file (unfinished: its writer stopped before completing it)");
-      if (std::sscanf(line.c_str(), "PGDATASET1 sealed fnv1a64=%16[0-9a-f] bytes=%llu", hex, &bytes) != 2 ||
-          std::strlen(hex) != 16)
-        Fail(path, "not a readable HDF5 file (damaged header: '" + line.substr(0, 60) + "')");
-      const unsigned long long have = static_cast<unsigned long long>(st.st_size);
-      const std::string edited = "; dataset::Seal() re-seals a file edited on purpose)";
-      if (have < bytes)
-        Fail(path, "not a readable HDF5 file (truncated: " + std::to_string(have) + " bytes, the writer sealed " +
-                       std::to_string(bytes) + ")");
-      if (have > bytes)
-        Fail(path, "not a readable HDF5 file (damaged, or modified after it was written: " + std::to_string(have) +
-                       " bytes, the writer sealed " + std::to_string(bytes) + edited);
-      uint64_t hash = 0, size = 0;
-      if (!HashContent(path, &hash, &size)) Fail(path, std::string("read error: ") + std::strerror(errno));
-      if (HexDigest(hash) != hex)
-        Fail(path, "not a readable HDF5 file (damaged, or modified after it was written: content checksum mismatch" + edited);
+    const std::string hdf5_sig("\x89HDF\r\n\x1a\n", 8);
+    if (head.compare(0, std::strlen(kSealMagic), kSealMagic) != 0) {
+      if (head.compare(0, hdf5_sig.size(), hdf5_sig) == 0 || (head.size() == kUserBlock && head.find_first_not_of('\0') == std::string::npos))
+        Fail(path, "not sealed by Playground (an HDF5 file of another program, or edited and not re-sealed): "
+                   "pg-import reads such a file in a separate process and writes a sealed copy");
+      Fail(path, "not a readable HDF5 file (no Playground seal: damaged header, or not a dataset: '" +
+                     Cite(head.substr(0, std::min<size_t>(head.size(), 24)), 24) + "')");
     }
+    const std::string line = head.substr(0, head.find_first_of(std::string("\n\0", 2)));
+    char hex[17] = {0};
+    unsigned long long bytes = 0;
+    if (line == std::string(kSealMagic) + "unsealed")
+      Fail(path, "not a readable HDF5 file (unfinished: its writer stopped before completing it)");
+    if (std::sscanf(line.c_str(), "PGDATASET1 sealed fnv1a64=%16[0-9a-f] bytes=%llu", hex, &bytes) != 2 ||
+        std::strlen(hex) != 16 || line != std::string(kSealMagic) + "sealed fnv1a64=" + hex + " bytes=" + std::to_string(bytes))
+      Fail(path, "not a readable HDF5 file (damaged header: '" + Cite(line) + "')");
+    const unsigned long long have = static_cast<unsigned long long>(st.st_size);
+    const std::string edited = "; dataset::Seal() re-seals a file edited on purpose)";
+    if (have < bytes)
+      Fail(path, "not a readable HDF5 file (truncated: " + std::to_string(have) + " bytes, the writer sealed " +
+                     std::to_string(bytes) + ")");
+    if (have > bytes)
+      Fail(path, "not a readable HDF5 file (damaged, or modified after it was written: " + std::to_string(have) +
+                     " bytes, the writer sealed " + std::to_string(bytes) + edited);
+    uint64_t hash = 0, size = 0;
+    if (!HashContent(path, &hash, &size)) Fail(path, std::string("read error: ") + std::strerror(errno));
+    if (HexDigest(hash) != hex)
+      Fail(path, "not a readable HDF5 file (damaged, or modified after it was written: content checksum mismatch" + edited);
   }
   const htri_t is = H5Fis_hdf5(path.c_str());
   if (is <= 0) Fail(path, "not a readable HDF5 file (no HDF5 signature)");
   try {
-    m.h5 = H5::H5File(path, H5F_ACC_RDONLY);
+    H5::FileAccPropList fapl;
+    H5Pset_elink_cb(fapl.getId(), RefuseExternalLink, nullptr);
+    m.h5 = H5::H5File(path, H5F_ACC_RDONLY, H5::FileCreatPropList::DEFAULT, fapl);
   } catch (const H5::Exception& e) {
     Fail(path, "not a readable HDF5 file (truncated or damaged: " + Detail(e) + ")");
   }
@@ -838,7 +930,7 @@ DatasetReader::DatasetReader(const std::string& path) : path_(path), impl_(new I
     info_.physics_hz = m.AttrNumber<double>(d, "/data", "physics_hz", H5T_FLOAT);
     const std::string hash = m.AttrString(d, "/data", "model_hash");
     if (hash.size() != 16 || hash.find_first_not_of("0123456789abcdef") != std::string::npos)
-      m.Bad("/data", "attribute 'model_hash': '" + hash + "' is not 16 lowercase hex digits");
+      m.Bad("/data", "attribute 'model_hash': '" + Cite(hash) + "' is not 16 lowercase hex digits");
     info_.model_hash = std::stoull(hash, nullptr, 16);
     info_.git = m.AttrString(d, "/data", "git");
     info_.config_json = m.AttrString(d, "/data", "config");
@@ -853,6 +945,7 @@ DatasetReader::DatasetReader(const std::string& path) : path_(path), impl_(new I
     for (hsize_t i = 0; i < count; ++i) {
       const std::string name = d.getObjnameByIdx(i);
       const std::string ep = "/data/" + name;
+      if (!ValidName(name) || Cite(name) != name) m.Bad("/data/" + Cite(name), "not a valid episode name");
       m.Require(ep, H5O_TYPE_GROUP);
       H5::Group g = m.h5.openGroup(ep);
       const int64_t n = m.AttrNumber<int64_t>(g, ep, "num_samples", H5T_INTEGER);
@@ -873,12 +966,13 @@ DatasetReader::DatasetReader(const std::string& path) : path_(path), impl_(new I
       const hsize_t nm = g.getNumObjs();
       for (hsize_t i = 0; i < nm; ++i) {
         const std::string split = g.getObjnameByIdx(i);
-        const std::string mp = "/mask/" + split;
+        const std::string mp = "/mask/" + Cite(split);
+        if (!ValidName(split) || Cite(split) != split) m.Bad(mp, "not a valid split name");
         std::vector<std::string> list = m.StringArray(mp);
         std::set<std::string> seen;
         for (const auto& e : list) {
-          if (!num_samples_.count(e)) m.Bad(mp, "names episode '" + e + "', which is not in /data");
-          if (!seen.insert(e).second) m.Bad(mp, "names episode '" + e + "' twice");
+          if (!num_samples_.count(e)) m.Bad(mp, "names episode '" + Cite(e) + "', which is not in /data");
+          if (!seen.insert(e).second) m.Bad(mp, "names episode '" + Cite(e) + "' twice");
         }
         masks_[split] = std::move(list);
       }
@@ -899,19 +993,14 @@ int64_t DatasetReader::NumSamples(const std::string& name) const {
 }
 
 Episode DatasetReader::ReadObservations(const std::string& name) const {
-  const Impl& m = *impl_;
+  // Everything is read and validated as by Read() (the same file is accepted or refused by every
+  // app), except the images; only the observations are returned.
+  Episode full = Read(name, false);
   Episode e;
   e.name = name;
-  e.num_samples = NumSamples(name);
-  const std::string ep = "/data/" + name;
-  try {
-    e.obs_state = m.Array<double>(ep + "/obs/state", Kind::kF64, {e.num_samples, kObsCols});
-    e.next_obs_state = m.Array<double>(ep + "/next_obs/state", Kind::kF64, {e.num_samples, kObsCols});
-  } catch (const H5::Exception& ex) {
-    m.Bad(m.object, "unreadable (" + Detail(ex) + "; truncated or damaged file?)");
-  }
-  CheckFinite(e.obs_state, kObsCols, path_ + ": " + ep + "/obs/state", info_.obs_names);
-  CheckFinite(e.next_obs_state, kObsCols, path_ + ": " + ep + "/next_obs/state", info_.obs_names);
+  e.num_samples = full.num_samples;
+  e.obs_state = std::move(full.obs_state);
+  e.next_obs_state = std::move(full.next_obs_state);
   return e;
 }
 
@@ -941,7 +1030,7 @@ std::vector<uint8_t> DatasetReader::ReadRgb(const std::string& name, int64_t fir
   std::vector<uint8_t> out;
   try {
     const std::vector<hsize_t> dims = m.ImageDims(path, n);
-    H5::DataSet d = m.h5.openDataSet(path);
+    H5::DataSet d = m.Open(path);
     out.resize(static_cast<size_t>(count) * dims[1] * dims[2] * 3);
     if (count == 0) return out;
     H5::DataSpace file_space = d.getSpace();
@@ -956,7 +1045,9 @@ std::vector<uint8_t> DatasetReader::ReadRgb(const std::string& name, int64_t fir
   return out;
 }
 
-Episode DatasetReader::Read(const std::string& name) const {
+Episode DatasetReader::Read(const std::string& name) const { return Read(name, true); }
+
+Episode DatasetReader::Read(const std::string& name, bool images) const {
   const Impl& m = *impl_;
   Episode e;
   e.name = name;
@@ -982,7 +1073,9 @@ Episode DatasetReader::Read(const std::string& name) const {
       }
     }
     e.lights = m.Array<uint8_t>(ep + "/obs/lights", Kind::kU8, {n, kLightCols});
-    if (m.Exists(ep + "/obs/rgb")) {
+    if (!images && m.Exists(ep + "/obs/rgb")) {
+      m.ImageDims(ep + "/obs/rgb", n);  // checked, not read
+    } else if (m.Exists(ep + "/obs/rgb")) {
       std::vector<hsize_t> rd;
       e.rgb = m.Array<uint8_t>(ep + "/obs/rgb", Kind::kU8, {n, -1, -1, 3}, &rd);
       m.CheckImageSize(ep + "/obs/rgb", rd);
@@ -1025,6 +1118,70 @@ Dataset ReadDataset(const std::string& path) {
   d.total = r.total();
   for (const auto& n : r.episode_names()) d.episodes.push_back(r.Read(n));
   return d;
+}
+
+void ImportForeign(const std::string& in, const std::string& out, double timeout_s) {
+  struct stat st;
+  if (::stat(in.c_str(), &st) != 0) Fail(in, std::string("cannot open: ") + std::strerror(errno));
+  if (!S_ISREG(st.st_mode)) Fail(in, "not a regular file");
+  int fds[2];
+  if (::pipe(fds) != 0) Fail(in, std::string("cannot import: pipe: ") + std::strerror(errno));
+  std::fflush(nullptr);
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    ::close(fds[0]);
+    ::close(fds[1]);
+    Fail(in, std::string("cannot import: fork: ") + std::strerror(errno));
+  }
+  if (pid == 0) {
+    // The child: any crash or hang of HDF5 ends here. One message line goes back through the pipe.
+    ::close(fds[0]);
+    ::alarm(static_cast<unsigned>(std::max(1.0, std::min(timeout_s, 1e6))));
+    std::string msg;
+    int code = 0;
+    try {
+      const DatasetReader r(in, true);
+      std::vector<Episode> eps;
+      for (const auto& n : r.episode_names()) eps.push_back(r.Read(n));
+      WriteDataset(out, r.info(), eps, r.masks());
+    } catch (const std::exception& e) {
+      msg = e.what();
+      code = 2;
+    }
+    size_t done = 0;
+    while (done < msg.size()) {
+      const ssize_t n = ::write(fds[1], msg.data() + done, msg.size() - done);
+      if (n <= 0) break;
+      done += static_cast<size_t>(n);
+    }
+    ::_exit(code);
+  }
+  ::close(fds[1]);
+  std::string msg;
+  char buf[4096];
+  ssize_t n;
+  while ((n = ::read(fds[0], buf, sizeof buf)) != 0) {
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) break;
+    msg.append(buf, static_cast<size_t>(n));
+  }
+  ::close(fds[0]);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (WIFSIGNALED(status)) {
+    ::unlink(TempNameFor(out).c_str());  // the child's temporary, if it got that far
+    const int sig = WTERMSIG(status);
+    if (sig == SIGALRM)
+      Fail(in, "HDF5 did not finish reading it within " + std::to_string(static_cast<long>(timeout_s)) +
+                   " s (damaged files can make HDF5 loop); nothing written to " + out);
+    Fail(in, std::string("HDF5 crashed reading it (signal ") + std::to_string(sig) + ", " + strsignal(sig) +
+                 "): the file is damaged; nothing written to " + out);
+  }
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    if (msg.empty()) msg = in + ": import failed (exit status " + std::to_string(WEXITSTATUS(status)) + ")";
+    throw Error(msg);
+  }
 }
 
 }  // namespace pg::dataset

@@ -101,9 +101,12 @@ void ValidateEpisode(const Episode& e, const std::string& where, const std::stri
 // The same for the dataset-wide fields.
 void ValidateInfo(const DatasetInfo& info, const std::string& where);
 
-// Writes episodes one at a time to `path + ".tmp-<pid>"` and renames it to `path` in Finish():
-// a process killed before that leaves nothing under `path`. Throws pg::Error naming the path and
-// the episode on invalid input or an I/O failure. The destructor removes an unfinished temporary.
+// Writes episodes one at a time to TempNameFor(path) (core/files.h: path + ".tmp.<pid>") and
+// renames it to `path` in Finish(): a process killed before that leaves nothing under `path`, and
+// the next writer of `path` removes such leftovers of dead processes. Throws pg::Error naming the
+// path and the episode on invalid input or an I/O failure (e.g. "No space left on device"); after
+// an I/O failure the temporary is removed at once and the writer is unusable (HDF5 is never asked
+// to close a file twice). The destructor removes an unfinished temporary.
 class DatasetWriter {
  public:
   DatasetWriter(const std::string& path, const DatasetInfo& info);
@@ -138,7 +141,13 @@ void WriteDataset(const std::string& path, const DatasetInfo& info, const std::v
 
 // Opens a file, reads and validates the dataset attributes, the episode list and the masks;
 // episodes are read (and validated) on demand. Every error is a one-line pg::Error
-// "<file>: <HDF5 object>: <what is wrong>".
+// "<file>: <HDF5 object>: <what is wrong>". This is the one reader of every app.
+//
+// HDF5 parses nothing before the seal (see Seal()) shows the file to be complete and unchanged:
+// HDF5 1.10 crashes or loops forever on some damaged bytes. Unsealed files (other programs',
+// or edited and not re-sealed) are refused; ImportForeign() is the explicit path for them. Inside
+// a sealed file, external links, soft links, external raw-data files and virtual datasets are
+// refused (they would read bytes the seal does not cover). HDF5's own error printing is off.
 class DatasetReader {
  public:
   explicit DatasetReader(const std::string& path);
@@ -158,8 +167,9 @@ class DatasetReader {
   Episode Read(const std::string& name) const;
   // num_samples of an episode without reading its data.
   int64_t NumSamples(const std::string& name) const;
-  // Only obs/state and next_obs/state (and num_samples), validated: for analyses such as coverage.
-  // Never reads obs/rgb.
+  // Only obs/state and next_obs/state (and num_samples) are returned, for analyses such as
+  // coverage; the episode is read and validated exactly as by Read() (a file every app accepts
+  // or refuses alike), except that obs/rgb is checked but not read.
   Episode ReadObservations(const std::string& name) const;
   // Whether the episode has obs/rgb, with its image size, without reading the images. Throws
   // pg::Error "<file>: /data/<name>/obs/rgb: <what>" if it is not a uint8 N x H x W x 3 array
@@ -170,6 +180,9 @@ class DatasetReader {
   std::vector<uint8_t> ReadRgb(const std::string& name, int64_t first, int64_t count) const;
 
  private:
+  friend void ImportForeign(const std::string&, const std::string&, double);
+  DatasetReader(const std::string& path, bool unsealed_ok);  // ImportForeign's child only
+  Episode Read(const std::string& name, bool images) const;
   struct Impl;
   std::string path_;
   std::unique_ptr<Impl> impl_;
@@ -179,6 +192,13 @@ class DatasetReader {
   Masks masks_;
   int64_t total_ = 0;
 };
+
+// The explicit path for an unsealed dataset (written by h5py or another program): a child process
+// opens `in` with HDF5, reads and validates all of it as DatasetReader does, and writes a sealed
+// copy to `out` (atomically). A crash inside HDF5 (SIGSEGV on damaged bytes) or a hang (killed
+// after `timeout_s`) ends only the child; the caller gets a one-line pg::Error naming `in`.
+// Call it before starting threads (it forks).
+void ImportForeign(const std::string& in, const std::string& out, double timeout_s = 300);
 
 // Reads and validates everything (3 hours of play at 30 Hz is ~130 MB in memory; obs/rgb, when
 // present, is read too: 49 KB per step at 128 x 128).

@@ -1,5 +1,6 @@
 # --- physics: Bullet world, State, snapshot/restore ----------------------------------------------
 add_library(pg_physics
   state.cpp
-  world.cpp)
+  world.cpp
+  check.cpp)
 target_link_libraries(pg_physics PUBLIC pg_scene PRIVATE PkgConfig::BULLET)

@@ -250,6 +250,10 @@ void ProcessSetup(const RendererOptions& opt) {
   static std::once_flag once;
   std::call_once(once, [&] {
     // Must happen before llvmpipe creates its screen (the first context in the process).
+    // The bytes we promise are llvmpipe's: another Gallium driver (GALLIUM_DRIVER=softpipe)
+    // rasterises differently, so the driver is pinned whatever the environment says, and the
+    // renderer Mesa reports is checked below.
+    setenv("GALLIUM_DRIVER", "llvmpipe", /*overwrite=*/1);
     if (opt.single_thread) setenv("LP_NUM_THREADS", "0", /*overwrite=*/0);
     if (opt.tune_malloc) {
       mallopt(M_MMAP_THRESHOLD, 64 << 20);
@@ -346,6 +350,12 @@ Renderer::Renderer(std::shared_ptr<const scene::Model> model, int width, int hei
   }
   gl_version_ = reinterpret_cast<const char*>(version);
   gl_renderer_ = renderer ? reinterpret_cast<const char*>(renderer) : "";
+  if (gl_renderer_.find("llvmpipe") == std::string::npos) {
+    OSMesaDestroyContext(m.ctx);
+    m.ctx = nullptr;
+    Fail("render", "Mesa gave the renderer '" + Cite(gl_renderer_) +
+                       "', not llvmpipe: the images would not be the bytes the tests and datasets promise");
+  }
 
   // Shaders.
   const GLuint vs = CompileShader(GL_VERTEX_SHADER, kVertexShader);

@@ -15,11 +15,14 @@
 // Images are 8-bit RGB, HWC, contiguous, row 0 = TOP of the image (see render/camera.h for the
 // pixel convention; OpenGL's bottom-up rows are flipped on read-back).
 //
-// Process-wide side effects of the first Renderer (see docs in /work/shared/NOTES.md):
+// Process-wide side effects of the first Renderer:
+//   * GALLIUM_DRIVER is set to llvmpipe (softpipe, for one, gives other bytes); a context that
+//     reports another renderer is refused;
 //   * LP_NUM_THREADS is set to 0 (llvmpipe renders in the calling thread: faster and steadier for
 //     small images) unless it is already set in the environment;
 //   * glibc's malloc trim/mmap thresholds are raised (mallopt) to stop per-frame page faults that
-//     made llvmpipe 3-5x slower at random. RendererOptions can turn either off.
+//     made llvmpipe 3-5x slower at random (measured on Mesa 22.3.6: about 300 faults per frame
+//     from heap trimming; mallopt(M_MMAP_THRESHOLD, 64 MB) and M_TRIM_THRESHOLD 256 MB remove them). RendererOptions can turn either off.
 // A Renderer may be used from one thread at a time; Render() makes its context current.
 // Never link libGL / OpenGL::GL next to this library: OSMesa exports the gl* functions itself and
 // a libGL earlier on the link line silently turns every call into a no-op.

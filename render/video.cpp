@@ -1,5 +1,7 @@
 #include "render/video.h"
 
+#include <fcntl.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -16,6 +18,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "core/error.h"
+#include "core/files.h"
 
 namespace fs = std::filesystem;
 
@@ -23,11 +26,56 @@ namespace pg::render {
 namespace {
 
 // A temporary name next to `path` that keeps its extension (OpenCV picks the container from it).
-std::string TempNameFor(const std::string& path) {
-  const fs::path p(path);
-  const std::string name = "." + p.filename().string() + "." + std::to_string(getpid()) + ".tmp" +
-                           p.extension().string();
-  return (p.parent_path() / name).string();
+std::string TempWithExt(const std::string& path) { return pg::TempNameFor(path, fs::path(path).extension().string()); }
+
+// " (No space left on device)" when the file system of `path` is full: OpenCV's FFMPEG writer
+// reports no write errors, so a full disk shows only as an incomplete file.
+std::string DiskFull(const std::string& path) {
+  struct statvfs v;
+  const fs::path dir = fs::path(path).parent_path().empty() ? fs::path(".") : fs::path(path).parent_path();
+  if (::statvfs(dir.c_str(), &v) == 0 && v.f_bavail * v.f_frsize < (1u << 16)) return ": No space left on device";
+  return "";
+}
+
+// Whether `path` is a complete MP4: top-level boxes that exactly cover the file, a 'moov' box (the
+// index, written last) among them. A writer stopped by a full disk leaves no moov.
+std::string Mp4Problem(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) return "cannot read it back";
+  f.seekg(0, std::ios::end);
+  const uint64_t size = static_cast<uint64_t>(f.tellg());
+  uint64_t pos = 0;
+  bool moov = false;
+  while (pos < size) {
+    unsigned char h[16];
+    f.seekg(static_cast<std::streamoff>(pos));
+    if (!f.read(reinterpret_cast<char*>(h), 8)) return "truncated box header";
+    uint64_t len = (uint64_t(h[0]) << 24) | (uint64_t(h[1]) << 16) | (uint64_t(h[2]) << 8) | h[3];
+    if (len == 1) {
+      if (!f.read(reinterpret_cast<char*>(h + 8), 8)) return "truncated box header";
+      len = 0;
+      for (int i = 8; i < 16; ++i) len = (len << 8) | h[i];
+    } else if (len == 0) {
+      len = size - pos;
+    }
+    if (len < 8 || len > size - pos) return "truncated";
+    if (std::memcmp(h + 4, "moov", 4) == 0) moov = true;
+    pos += len;
+  }
+  if (size == 0) return "empty";
+  return moov ? "" : "no 'moov' index";
+}
+
+void SyncFile(const std::string& path, const std::string& where) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0 || ::fsync(fd) != 0) {
+    const std::string why = std::strerror(errno);
+    if (fd >= 0) ::close(fd);
+    std::error_code ec;
+    fs::remove(path, ec);
+    Fail(where, "write failed: " + why);
+  }
+  ::close(fd);
 }
 
 void RenameInto(const std::string& from, const std::string& to) {
@@ -60,19 +108,7 @@ cv::Mat ToBgr(const Image& img, int pad_w = 0, int pad_h = 0) {
 }
 
 void WriteBytes(const std::string& path, const std::vector<uchar>& bytes) {
-  const std::string tmp = TempNameFor(path);
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) Fail(path, "cannot open for writing");
-    f.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-    f.close();
-    if (!f) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      Fail(path, "write failed");
-    }
-  }
-  RenameInto(tmp, path);
+  pg::WriteFileAtomic(path, std::string(bytes.begin(), bytes.end()));  // every write, fsync, close checked
 }
 
 void CheckImage(const Image& img, const std::string& where) {
@@ -105,10 +141,11 @@ Image ReadPng(const std::string& path) {
 }
 
 VideoWriter::VideoWriter(const std::string& path, int width, int height, double fps)
-    : path_(path), tmp_path_(TempNameFor(path)), width_(width), height_(height) {
+    : path_(path), tmp_path_(TempWithExt(path)), width_(width), height_(height) {
   if (width <= 0 || height <= 0) Fail(path, "video size must be positive");
   if (!(fps > 0)) Fail(path, "video frame rate must be positive");
   EnsureParent(path);
+  pg::RemoveStaleTemps(path);
   writer_ = std::make_unique<cv::VideoWriter>();
   const int pad_w = width + (width & 1), pad_h = height + (height & 1);
   if (!writer_->open(tmp_path_, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), fps,
@@ -137,20 +174,70 @@ void VideoWriter::Close() {
   if (!writer_) return;
   writer_->release();
   writer_.reset();
+  const std::string problem = Mp4Problem(tmp_path_);
+  if (!problem.empty()) {
+    const std::string full = DiskFull(tmp_path_);
+    std::error_code ec;
+    fs::remove(tmp_path_, ec);
+    Fail(path_, "write failed: the finished MP4 is incomplete (" + problem + ")" + full);
+  }
+  SyncFile(tmp_path_, path_);
   RenameInto(tmp_path_, path_);
 }
 
-FrameDirWriter::FrameDirWriter(const std::string& dir) : dir_(dir) {
+namespace {
+
+bool IsFrameName(const fs::path& p) {
+  const std::string n = p.filename().string();
+  return n.size() == FrameDirWriter::FrameName(0).size() && n.rfind("frame_", 0) == 0 && p.extension() == ".png";
+}
+
+}  // namespace
+
+FrameDirWriter::FrameDirWriter(const std::string& dir) : dir_(dir), stage_(pg::TempNameFor(dir)) {
   std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir)) Fail(dir, "cannot create the frame directory" + (ec ? ": " + ec.message() : ""));
-  // Stale frames of an earlier, longer run would otherwise be mistaken for part of this one.
-  for (const auto& e : fs::directory_iterator(dir)) {
-    const std::string n = e.path().filename().string();
-    if (e.is_regular_file() && n.size() == FrameName(0).size() && n.rfind("frame_", 0) == 0 &&
-        e.path().extension() == ".png")
-      fs::remove(e.path(), ec);
+  // The frames go to a staging directory next to DIR and replace DIR's frames in Close(): a run
+  // that fails or is killed leaves DIR as it was (the next run removes the dead run's staging).
+  if (fs::exists(dir, ec)) {
+    if (!fs::is_directory(dir, ec)) Fail(dir, "exists and is not a directory");
+    for (const auto& e : fs::directory_iterator(dir, ec))
+      if (!IsFrameName(e.path()))
+        Fail(dir, "holds '" + Cite(e.path().filename().string()) +
+                      "', not a frame: give a new or empty directory (its frames are replaced as a whole)");
   }
+  const fs::path parent = fs::path(dir).parent_path();
+  if (!parent.empty()) fs::create_directories(parent, ec);
+  pg::RemoveStaleTemps(dir);
+  fs::remove_all(stage_, ec);
+  fs::create_directories(stage_, ec);
+  if (ec || !fs::is_directory(stage_)) Fail(dir, "cannot create the frame directory" + (ec ? ": " + ec.message() : ""));
+}
+
+FrameDirWriter::~FrameDirWriter() {
+  if (closed_) return;
+  std::error_code ec;
+  fs::remove_all(stage_, ec);
+}
+
+void FrameDirWriter::Close() {
+  if (closed_) return;
+  std::error_code ec;
+  SyncFile(stage_, dir_);
+  // DIR (frames of an earlier run only, checked when opened) is moved aside, the new frames take
+  // its name in one rename, and the old ones are deleted.
+  const std::string old = pg::TempNameFor(dir_, ".old");
+  if (fs::exists(dir_, ec)) {
+    fs::rename(dir_, old, ec);
+    if (ec) Fail(dir_, "cannot replace the frame directory: " + ec.message());
+  }
+  fs::rename(stage_, dir_, ec);
+  if (ec) {
+    std::error_code ec2;
+    fs::rename(old, dir_, ec2);
+    Fail(dir_, "cannot move the frames into place: " + ec.message());
+  }
+  closed_ = true;
+  fs::remove_all(old, ec);
 }
 
 std::string FrameDirWriter::FrameName(int index) {
@@ -160,7 +247,8 @@ std::string FrameDirWriter::FrameName(int index) {
 }
 
 void FrameDirWriter::Write(const Image& img) {
-  WritePng((fs::path(dir_) / FrameName(frames_)).string(), img);
+  if (closed_) Fail(dir_, "frame directory already closed");
+  WritePng((fs::path(stage_) / FrameName(frames_)).string(), img);
   ++frames_;
 }
 
@@ -181,7 +269,9 @@ void Recorder::Add(const physics::State& state) {
 }
 
 void Recorder::Close() {
+  // Both outputs complete, or neither appears: the frames move into place once the video is done.
   if (video_) video_->Close();
+  if (dir_) dir_->Close();
 }
 
 }  // namespace pg::render

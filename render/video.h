@@ -3,7 +3,9 @@
 //
 // Files appear atomically: each is written under a temporary name in the same directory and
 // renamed into place when complete, so a reader never sees a half-written PNG or MP4. A video
-// whose writer is destroyed without Close() (an exception, an early return) is discarded.
+// whose writer is destroyed without Close() (an exception, an early return) is discarded. OpenCV
+// reports no write errors, so Close() checks the finished MP4 (its boxes cover the file and the
+// 'moov' index is there) before the rename: a full disk gives an error, never a truncated video.
 #pragma once
 
 #include <memory>
@@ -45,18 +47,25 @@ class VideoWriter {
   std::unique_ptr<cv::VideoWriter> writer_;
 };
 
-// A directory of PNG frames DIR/frame_000000.png, frame_000001.png, ... Creates DIR if needed
-// and removes stale frame_*.png files from an earlier run when opened.
+// A directory of PNG frames DIR/frame_000000.png, frame_000001.png, ..., all or none: frames are
+// written to a staging directory (TempNameFor(DIR)) and Close() puts them in place of DIR in one
+// rename (the frames of an earlier run go). DIR must be new, empty or hold only frame_*.png
+// files. Without Close() (an error, a kill) DIR is left as it was.
 class FrameDirWriter {
  public:
   explicit FrameDirWriter(const std::string& dir);
+  ~FrameDirWriter();
+  FrameDirWriter(const FrameDirWriter&) = delete;
+  FrameDirWriter& operator=(const FrameDirWriter&) = delete;
   void Write(const Image& img);
+  void Close();
   int frames() const { return frames_; }
   static std::string FrameName(int index);  // "frame_000042.png"
 
  private:
-  std::string dir_;
+  std::string dir_, stage_;
   int frames_ = 0;
+  bool closed_ = false;
 };
 
 // Renders states from the model's camera at size x size and appends them to a video and/or a
@@ -67,7 +76,7 @@ class Recorder {
            const std::string& frames_dir);
   ~Recorder();
   void Add(const physics::State& state);
-  void Close();  // finishes the video; frames are complete as soon as written
+  void Close();  // finishes the video, then moves the frames into place; without it, neither appears
   int frames() const { return frames_; }
 
  private:

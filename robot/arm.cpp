@@ -139,6 +139,7 @@ IkResult Arm::Solve(const Eigen::Isometry3d& target, const Eigen::VectorXd& seed
       break;
     }
     if (it == o.max_iterations) break;
+    if (!q.allFinite()) break;
     Eigen::MatrixXd jac = Jacobian(q);
     jac.bottomRows(3) *= o.rotation_weight;
     Eigen::Matrix<double, 6, 1> e;
@@ -155,6 +156,10 @@ IkResult Arm::Solve(const Eigen::Isometry3d& target, const Eigen::VectorXd& seed
     dq += nproj * (o.nullspace_gain * (home_ - q));
     q = (q + dq).cwiseMax(lower_).cwiseMin(upper_);
   }
+  // No finite pose at all (a non-finite target, or kinematics that overflow): an error, never an
+  // empty solution for the caller to index.
+  if (best.q.size() != n || !best.q.allFinite())
+    Fail("inverse kinematics", "no finite solution (the target or the arm's kinematics are not finite)");
   return best;
 }
 

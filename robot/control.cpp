@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "physics/check.h"
 
 namespace pg::robot {
 
@@ -82,6 +83,7 @@ void Controller::Apply(physics::World* world, const Action& action) const {
 void Controller::Step(physics::World* world, const Action& action) const {
   Apply(world, action);
   for (int i = 0; i < model_->substeps; ++i) world->Step();
+  physics::CheckWorld(*world);
 }
 
 Observation Controller::Observe(const physics::State& s) const {

@@ -1,5 +1,7 @@
 #include "rollout/record.h"
 
+#include <filesystem>
+
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -110,7 +112,9 @@ std::string EnvArgsJson(const scene::Model& m) {
     return s + "]";
   };
   std::string j = "{\"env_name\": \"Playground\", \"type\": \"playground\", \"env_version\": 1, \"env_kwargs\": {";
-  j += "\"scene\": " + JsonString(m.scene_file);
+  // The scene relative to the models root (the scene file's directory), never a path of the
+  // machine that made the file; model_hash identifies the exact model.
+  j += "\"scene\": " + JsonString(std::filesystem::path(m.scene_file).filename().string());
   j += ", \"control_hz\": " + Num(m.control_hz) + ", \"physics_hz\": " + Num(m.physics_hz);
   j += ", \"substeps\": " + std::to_string(m.substeps);
   j += ", \"model_hash\": " + JsonString(HexDigest(m.content_hash));

@@ -194,7 +194,15 @@ TEST_CASE("bad files give one-line errors naming the file and the object", "[dat
   SECTION("a foreign HDF5 file") {
     const std::string p = (dir.path / "foreign.h5").string();
     REQUIRE(test::Run(std::string(PG_WRITE_DATASET_EXE) + " --foreign " + p).exit_code == 0);
-    ExpectReadError(p, {"/data: missing"});
+    // Unsealed: refused before HDF5 parses it; the import path parses it in a child process.
+    ExpectReadError(p, {"not sealed by Playground", "pg-import"});
+    try {
+      dataset::ImportForeign(p, (dir.path / "imported.h5").string());
+      FAIL("imported a file without /data");
+    } catch (const Error& e) {
+      CHECK(std::string(e.what()).find("/data: missing") != std::string::npos);
+    }
+    CHECK_FALSE(fs::exists(dir.path / "imported.h5"));
   }
   SECTION("a missing dataset") {
     const std::string p = copy("missing.h5");
@@ -448,8 +456,8 @@ TEST_CASE("the seal: a changed byte, an unfinished or edited file", "[dataset][d
     ExpectReadError(p, {"damaged header"});
   }
   {
-    // A legitimate edit (here: a new attribute) needs a re-seal; without the header the file is
-    // treated as any other HDF5 file.
+    // A legitimate edit (here: a new group) needs a re-seal; without the header the file is
+    // foreign: refused, and read only through ImportForeign (in a child process).
     WriteBytes(p, bytes);
     const hid_t f = H5Fopen(p.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
     REQUIRE(f >= 0);
@@ -464,6 +472,10 @@ TEST_CASE("the seal: a changed byte, an unfinished or edited file", "[dataset][d
     std::string b = ReadBytes(p);
     std::fill(b.begin(), b.begin() + 512, '\0');
     WriteBytes(p, b);
-    CHECK(dataset::ReadDataset(p).episodes.size() == 1);
+    ExpectReadError(p, {"not sealed by Playground"});
+    const std::string imported = (dir.path / "imported.h5").string();
+    dataset::ImportForeign(p, imported);
+    CHECK(ReadBytes(imported).rfind("PGDATASET1 sealed fnv1a64=", 0) == 0);
+    CHECK(dataset::ReadDataset(imported).episodes.size() == 1);
   }
 }

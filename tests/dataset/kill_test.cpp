@@ -38,7 +38,7 @@ TEST_CASE("a dataset writer killed mid-write leaves no file under the final name
   // 100 episodes x 3000 steps = 300k samples: several seconds of writing.
   const pid_t pid = Spawn({PG_WRITE_DATASET_EXE, "--synthetic", path, "100", "3000"});
   REQUIRE(pid > 0);
-  const std::string tmp = path + ".tmp-" + std::to_string(pid);
+  const std::string tmp = path + ".tmp." + std::to_string(pid);
   // Wait until the temporary holds a few MB (the writer is well under way), then SIGKILL it.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   bool exited = false;
@@ -77,6 +77,6 @@ TEST_CASE("a dataset writer killed mid-write leaves no file under the final name
   CHECK(WIFEXITED(status));
   CHECK(WEXITSTATUS(status) == 0);
   CHECK(fs::exists(path));
-  CHECK_FALSE(fs::exists(path + ".tmp-" + std::to_string(pid2)));
+  CHECK_FALSE(fs::exists(path + ".tmp." + std::to_string(pid2)));
   CHECK(dataset::ReadDataset(path).total == 600);
 }

@@ -65,7 +65,7 @@ void CheckOneLineError(const test::ProcessResult& r, int code, const std::vector
 int Leftovers(const fs::path& dir) {
   int n = 0;
   for (const auto& f : fs::directory_iterator(dir))
-    if (f.path().filename().string().find(".tmp-") != std::string::npos) ++n;
+    if (f.path().filename().string().find(".tmp.") != std::string::npos) ++n;
   return n;
 }
 
@@ -351,7 +351,7 @@ TEST_CASE("a pg-render killed mid-run leaves the input intact and no partial out
     if (fs::exists(out)) CHECK(dataset::DatasetReader(out).HasRgb("demo_1"));
     std::vector<fs::path> tmp;  // what a SIGKILL may leave: a temporary under its own name
     for (const auto& f : fs::directory_iterator(dir.path))
-      if (f.path().filename().string().find(".tmp-") != std::string::npos) tmp.push_back(f.path());
+      if (f.path().filename().string().find(".tmp.") != std::string::npos) tmp.push_back(f.path());
     for (const auto& f : tmp) fs::remove(f);
   }
 }
