@@ -295,12 +295,25 @@ H5::DataSpace Space(const std::vector<hsize_t>& dims) {
   return H5::DataSpace(static_cast<int>(dims.size()), dims.data(), maxdims.data());
 }
 
+// Creates, writes and closes a dataset through the C API, checking each call: the C++ wrapper's
+// destructor would swallow a failed close (HDF5 writes the chunks there, so that is where a full
+// disk shows) and retry it later, which crashes HDF5. Throws H5::DataSetIException on failure.
+void WriteDataset(const H5::Group& g, const std::string& name, hid_t file_type, hid_t mem_type, const H5::DataSpace& space,
+                  const H5::DSetCreatPropList& dcpl, const void* data, bool write) {
+  const hid_t d = H5Dcreate2(g.getId(), name.c_str(), file_type, space.getId(), H5P_DEFAULT, dcpl.getId(), H5P_DEFAULT);
+  if (d < 0) throw H5::DataSetIException("H5Dcreate2", "cannot create " + name);
+  if (write && H5Dwrite(d, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) {
+    H5Dclose(d);  // once, whatever it returns
+    throw H5::DataSetIException("H5Dwrite", "cannot write " + name);
+  }
+  if (H5Dclose(d) < 0) throw H5::DataSetIException("H5Dclose", "cannot write " + name + " (closing it failed)");
+}
+
 template <class T>
 void WriteArray(const H5::Group& g, const std::string& name, const T* data, const std::vector<hsize_t>& dims) {
-  H5::DataSet d = g.createDataSet(name, FileType(data), Space(dims), Dcpl(dims, sizeof(T)));
   hsize_t n = 1;
   for (hsize_t x : dims) n *= x;
-  if (n > 0) d.write(data, MemType(data));
+  WriteDataset(g, name, FileType(data).getId(), MemType(data).getId(), Space(dims), Dcpl(dims, sizeof(T)), data, n > 0);
 }
 
 // N x H x W x 3 uint8 images, one image per chunk (a reader fetching image t decompresses only
@@ -313,17 +326,15 @@ void WriteImages(const H5::Group& g, const std::string& name, const uint8_t* dat
   p.setShuffle();
   p.setDeflate(4);
   H5Pset_obj_track_times(p.getId(), false);
-  H5::DataSet d = g.createDataSet(name, FileType(data), Space(dims), p);
-  d.write(data, MemType(data));
+  WriteDataset(g, name, FileType(data).getId(), MemType(data).getId(), Space(dims), p, data, true);
 }
 
 void WriteStrings(const H5::Group& g, const std::string& name, const std::vector<std::string>& v) {
   const std::vector<hsize_t> dims{v.size()};
   const H5::StrType t = VlenUtf8();
-  H5::DataSet d = g.createDataSet(name, t, Space(dims), Dcpl(dims, sizeof(char*)));
   std::vector<const char*> p;
   for (const auto& s : v) p.push_back(s.c_str());
-  if (!p.empty()) d.write(p.data(), t);
+  WriteDataset(g, name, t.getId(), t.getId(), Space(dims), Dcpl(dims, sizeof(char*)), p.data(), !p.empty());
 }
 
 // Groups through the C API: the C++ wrapper cannot pass a group creation property list.
@@ -512,18 +523,29 @@ struct DatasetWriter::Impl {
 
 namespace {
 
-// After an I/O failure (e.g. ENOSPC) HDF5's state for the file is unreliable: a second close of a
-// file whose close failed crashes inside HDF5 (the destructors of H5::H5File and H5::Group would
-// retry it). The objects are therefore abandoned, never closed again: their ids are released from
-// the C++ wrappers' reach by leaking them, and the temporary file is removed. The leak is a few
-// hundred bytes once per failed run, which then exits.
+// After an I/O failure (e.g. ENOSPC) HDF5 still holds dirty metadata for the file, and a second
+// close of a file whose close failed crashes inside HDF5 (the C++ wrappers' destructors would
+// retry it). So: the temporary is truncated first (on a full disk that frees the space it held),
+// then the group and the file are closed exactly once each, and the temporary is removed. If
+// that close fails as well, the objects are abandoned (leaked, never closed again).
 template <class Impl>
-void Abandon(std::unique_ptr<Impl>* impl) {
-  if (*impl) {
-    H5Eclear2(H5E_DEFAULT);
-    (*impl)->open = false;
-    impl->release();  // intentionally leaked: see above
+void Abandon(std::unique_ptr<Impl>* impl, const std::string& tmp, bool close_failed = false) {
+  if (!*impl) return;
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_TRUNC | O_CLOEXEC);
+  if (fd >= 0) ::close(fd);
+  H5Eclear2(H5E_DEFAULT);
+  bool closed = false;
+  if (!close_failed) try {
+    (*impl)->data.close();
+    (*impl)->file.close();
+    closed = true;
+  } catch (const H5::Exception&) {
   }
+  H5Eclear2(H5E_DEFAULT);
+  (*impl)->open = false;
+  if (closed) impl->reset();
+  else impl->release();  // intentionally leaked: see above
+  std::remove(tmp.c_str());
 }
 
 }  // namespace
@@ -561,7 +583,7 @@ DatasetWriter::DatasetWriter(const std::string& path, const DatasetInfo& info)
   } catch (const H5::Exception& e) {
     const int err = errno;
     const std::string why = Detail(e) + IoCause(err);
-    if (impl_->open) Abandon(&impl_);
+    if (impl_->open) Abandon(&impl_, tmp_);
     else impl_.reset();
     std::remove(tmp_.c_str());
     Fail(path_, "cannot create " + tmp_ + " (" + why + ")");
@@ -617,7 +639,7 @@ void DatasetWriter::Add(const Episode& e) {
   } catch (const H5::Exception& ex) {
     const int err = errno;
     const std::string why = Detail(ex) + IoCause(err);
-    Abandon(&impl_);
+    Abandon(&impl_, tmp_);
     std::remove(tmp_.c_str());
     throw Error(where + ": write failed (" + why + ")");
   }
@@ -636,6 +658,7 @@ void DatasetWriter::Finish(const Masks& masks) {
       if (!seen.insert(n).second) Fail(path_, "/mask/" + split + ": names episode '" + n + "' twice");
     }
   }
+  bool flushed = false;
   try {
     AttrScalar<int64_t>(impl_->data, "total", H5::PredType::STD_I64LE, total_);
     if (!masks.empty()) {
@@ -643,12 +666,15 @@ void DatasetWriter::Finish(const Masks& masks) {
       for (const auto& [split, list] : masks) WriteStrings(m, split, list);
     }
     impl_->data.close();
+    // Everything written before the close: a failure here leaves HDF5 able to close cleanly.
+    if (H5Fflush(impl_->file.getId(), H5F_SCOPE_LOCAL) < 0) throw H5::FileIException("H5Fflush", "flush failed");
+    flushed = true;
     impl_->file.close();
     impl_->open = false;
   } catch (const H5::Exception& ex) {
     const int err = errno;
     const std::string why = Detail(ex) + IoCause(err);
-    Abandon(&impl_);  // never close again what failed to close
+    Abandon(&impl_, tmp_, flushed);  // a file whose close failed is never closed again
     std::remove(tmp_.c_str());
     Fail(path_, "write failed (" + why + ")");
   }

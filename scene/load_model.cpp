@@ -1,5 +1,6 @@
 // LoadModel: scene file parser, URDF (urdfdom) and mesh (assimp) loading.
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -138,6 +139,39 @@ int XmlDepth(const std::string& t) {
   return deepest;
 }
 
+// urdfdom silently drops an element whose numbers do not parse as it likes (a NaN in a
+// <collision> origin made the collision vanish, and the error came later: "needs a collision
+// shape"). So every numeric attribute is checked in the text first: each of its numbers finite.
+void CheckNumericAttributes(const std::string& t, const std::string& file) {
+  static const std::set<std::string> numeric{"xyz",    "rpy",   "value",  "size", "radius", "length", "scale",
+                                             "lower",  "upper", "effort", "velocity", "damping", "friction", "rgba",
+                                             "ixx",    "ixy",   "ixz",    "iyy",  "iyz",    "izz"};
+  for (size_t eq = t.find('='); eq != std::string::npos; eq = t.find('=', eq + 1)) {
+    size_t k = eq;
+    while (k > 0 && t[k - 1] == ' ') --k;
+    size_t n = k;
+    while (n > 0 && (std::isalpha(static_cast<unsigned char>(t[n - 1])) || t[n - 1] == '_')) --n;
+    if (n == k || !numeric.count(t.substr(n, k - n))) continue;
+    size_t q = eq + 1;
+    while (q < t.size() && t[q] == ' ') ++q;
+    if (q >= t.size() || (t[q] != '"' && t[q] != '\'')) continue;
+    const size_t close = t.find(t[q], q + 1);
+    if (close == std::string::npos) continue;
+    const std::string value = t.substr(q + 1, close - q - 1);
+    std::istringstream words(value);
+    for (std::string w; words >> w;) {
+      char* end = nullptr;
+      const double v = std::strtod(w.c_str(), &end);
+      if (end != w.c_str() && *end == '\0' && !std::isfinite(v)) {
+        const size_t line = 1 + static_cast<size_t>(std::count(t.begin(), t.begin() + static_cast<long>(n), '\n'));
+        Fail(file + ":" + std::to_string(line),
+             "attribute " + t.substr(n, k - n) + "=\"" + Cite(value) + "\" holds a non-finite number");
+      }
+    }
+    eq = close;
+  }
+}
+
 // Loads (and caches) a triangle mesh; `where` names the URDF element for errors.
 class MeshCache {
  public:
@@ -256,6 +290,7 @@ void LoadUrdf(const fs::path& root, const std::string& rel, Body* body, MeshCach
   hasher->String(text);
   if (XmlDepth(text) > kMaxXmlDepth)
     Fail(full, "invalid URDF: elements nested deeper than " + std::to_string(kMaxXmlDepth) + " levels");
+  CheckNumericAttributes(text, full);
   CaptureLog capture;
   console_bridge::useOutputHandler(&capture);
   urdf::ModelInterfaceSharedPtr u = urdf::parseURDF(text);

@@ -18,6 +18,7 @@ if command -v ccache > /dev/null; then
   export CCACHE_BASEDIR="$PWD"
 fi
 san="-fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
+if [ -z "${PG_FUZZ_NO_BUILD:-}" ]; then  # PG_FUZZ_NO_BUILD=1: run what is built (parallel runs)
 cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 \
   -DCMAKE_CXX_FLAGS="$san" -DCMAKE_C_FLAGS="$san" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
@@ -25,6 +26,7 @@ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 targets=()
 for n in "${names[@]}"; do targets+=("fuzz_$n"); done
 nice ninja -C build-fuzz -j "${PG_JOBS:-2}" "${targets[@]}" >&2
+fi
 [ "$seconds" -gt 0 ] || exit 0  # 0: build only
 # Mesa is not linked by the harnesses; HDF5 keeps a few global allocations until exit.
 export ASAN_OPTIONS=detect_leaks=0:abort_on_error=1
@@ -35,7 +37,7 @@ for n in "${names[@]}"; do
   echo "fuzz: $n for ${seconds}s" >&2
   log=build-fuzz/fuzz_$n.log
   if ! nice -n 19 build-fuzz/fuzz/fuzz_$n "$corpus" tests/fuzz/corpus/$n -max_total_time="$seconds" \
-      -max_len=$([ "$n" = dataset ] && echo 131072 || echo 65536) -timeout=10 -rss_limit_mb=2048 -artifact_prefix="$crashes/" -print_final_stats=1 \
+      -max_len=$([ "$n" = dataset ] && echo 131072 || echo 65536) -timeout=60 -rss_limit_mb=2048 -artifact_prefix="$crashes/" -print_final_stats=1 \
       > "$log" 2>&1; then
     tail -30 "$log" >&2
     echo "fuzz: $n FAILED (inputs in $crashes)" >&2

@@ -32,6 +32,17 @@ target_link_libraries(test_apps PRIVATE pg_apps_common pg_rollout)
 # Datasets, recording/replay, coverage.
 add_subdirectory(dataset)
 
+# Hardening (issue 11): full disks, damaged/foreign HDF5, hostile models and options, fuzz inputs.
+pg_test(test_hardening hardening/hardening_test.cpp hardening/full_disk_test.cpp hardening/fuzz_regressions_test.cpp)
+target_link_libraries(test_hardening PRIVATE pg_rollout pg_apps_common pg_dataset)
+target_include_directories(test_hardening PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/dataset ${CMAKE_CURRENT_SOURCE_DIR}/hardening)
+target_compile_definitions(test_hardening PRIVATE
+  PG_RENDER_EXE="$<TARGET_FILE:pg-render>"
+  PG_COVERAGE_EXE="$<TARGET_FILE:pg-coverage>"
+  PG_RENDER_FRAME_EXE="$<TARGET_FILE:pg-render-frame>"
+  PG_IMPORT_EXE="$<TARGET_FILE:pg-import>")
+add_dependencies(test_hardening pg-render pg-coverage pg-render-frame pg-import)
+
 if(NOT PG_SKIP_RENDER_TESTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt)
   add_subdirectory(render)
 endif()
