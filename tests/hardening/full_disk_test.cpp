@@ -15,7 +15,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// The error lines of a failed app run (stderr without "note:" lines).
+// The error lines of a failed app run (stderr without "note:" and progress lines).
 std::vector<std::string> ErrorLines(const std::string& err) {
   std::vector<std::string> out;
   size_t pos = 0;
@@ -23,7 +23,8 @@ std::vector<std::string> ErrorLines(const std::string& err) {
     size_t nl = err.find('\n', pos);
     if (nl == std::string::npos) nl = err.size();
     const std::string line = err.substr(pos, nl - pos);
-    if (!line.empty() && line.rfind("note: ", 0) != 0) out.push_back(line);
+    const bool progress = line.find(" steps (") != std::string::npos || line.find(" frames (") != std::string::npos;
+    if (!line.empty() && line.rfind("note: ", 0) != 0 && !progress) out.push_back(line);
     pos = nl + 1;
   }
   return out;
