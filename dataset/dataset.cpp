@@ -1196,7 +1196,7 @@ void ImportForeign(const std::string& in, const std::string& out, double timeout
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
   if (WIFSIGNALED(status)) {
-    ::unlink(TempNameFor(out).c_str());  // the child's temporary, if it got that far
+    ::unlink((out + ".tmp." + std::to_string(pid)).c_str());  // the child's temporary (TempNameFor in the child)
     const int sig = WTERMSIG(status);
     if (sig == SIGALRM)
       Fail(in, "HDF5 did not finish reading it within " + std::to_string(static_cast<long>(timeout_s)) +
