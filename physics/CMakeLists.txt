@@ -2,5 +2,6 @@
 add_library(pg_physics
   state.cpp
   free_body.cpp
-  world.cpp)
+  world.cpp
+  check.cpp)
 target_link_libraries(pg_physics PUBLIC pg_scene PRIVATE PkgConfig::BULLET)

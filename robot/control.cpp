@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "physics/free_body.h"
+#include "physics/check.h"
 
 namespace pg::robot {
 
@@ -83,6 +84,7 @@ void Controller::Apply(physics::World* world, const Action& action) const {
 void Controller::Step(physics::World* world, const Action& action) const {
   Apply(world, action);
   for (int i = 0; i < model_->substeps; ++i) world->Step();
+  physics::CheckWorld(*world);
 }
 
 Observation Controller::Observe(const physics::State& s) const {

@@ -57,7 +57,7 @@ TEST_CASE("a pg-collect killed while writing its output leaves no file under the
       Collect("play --minutes 6 --slot-minutes 1 --threads 2 --out " + out.string()) + " > /dev/null 2>&1 & echo $!";
   const auto r = test::Run(cmd);
   const int pid = std::stoi(r.out);
-  const fs::path tmp = out.string() + ".tmp-" + std::to_string(pid);
+  const fs::path tmp = out.string() + ".tmp." + std::to_string(pid);
   bool killed_mid_write = false;
   for (int i = 0; i < 60000 && test::Running(pid); ++i) {
     std::error_code ec;
@@ -76,6 +76,7 @@ TEST_CASE("a pg-collect killed while writing its output leaves no file under the
   INFO(again.err);
   REQUIRE(again.exit_code == 0);
   CHECK(dataset::DatasetReader(out.string()).total() == 360);
+  CHECK_FALSE(fs::exists(tmp));  // the rerun removed the dead process's temporary
 }
 
 TEST_CASE("a fresh expert set: every demo passes its checker and replays bit-exact", "[apps][pg-collect][experts]") {

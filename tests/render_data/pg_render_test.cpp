@@ -65,7 +65,7 @@ void CheckOneLineError(const test::ProcessResult& r, int code, const std::vector
 int Leftovers(const fs::path& dir) {
   int n = 0;
   for (const auto& f : fs::directory_iterator(dir))
-    if (f.path().filename().string().find(".tmp-") != std::string::npos) ++n;
+    if (f.path().filename().string().find(".tmp.") != std::string::npos) ++n;
   return n;
 }
 
@@ -334,7 +334,7 @@ TEST_CASE("a pg-render killed mid-write leaves the input intact and no partial o
     const std::string cmd = RenderCmd(in + " --size 128 --threads 1" + target) + " > /dev/null 2>&1 & echo $!";
     const auto r = test::Run(cmd);
     const int pid = std::stoi(r.out);
-    const fs::path tmp = final_name + ".tmp-" + std::to_string(pid);
+    const fs::path tmp = final_name + ".tmp." + std::to_string(pid);
     // Kill once the temporary holds more than the empty file the writer starts with: an episode
     // with its images is being (or has been) written, the rename has not happened.
     std::error_code ec;
