@@ -49,6 +49,26 @@ TEST_CASE("pg-collect output is bit-identical for every thread count", "[apps][p
   }
 }
 
+TEST_CASE("the first M minutes of a play collection are the collection of M minutes (same seed)", "[apps][pg-collect][ablation]") {
+  // What the data ablation relies on: slots are seeded independently, so a shorter collection
+  // is a prefix of a longer one.
+  test::TempDir dir;
+  const std::string a = (dir.path / "a.h5").string(), b = (dir.path / "b.h5").string();
+  REQUIRE(test::Run(Collect("play --minutes 0.2 --slot-minutes 0.1 --seed 9 --threads 2 --out " + a)).exit_code == 0);
+  REQUIRE(test::Run(Collect("play --minutes 0.4 --slot-minutes 0.1 --seed 9 --threads 2 --out " + b)).exit_code == 0);
+  const dataset::Dataset short_set = dataset::ReadDataset(a), long_set = dataset::ReadDataset(b);
+  REQUIRE(short_set.episodes.size() >= 2);
+  REQUIRE(long_set.episodes.size() > short_set.episodes.size());
+  for (size_t i = 0; i < short_set.episodes.size(); ++i) {
+    const auto& x = short_set.episodes[i];
+    const auto& y = long_set.episodes[i];
+    INFO(x.name);
+    CHECK(x.actions == y.actions);
+    CHECK(x.obs_state == y.obs_state);
+    CHECK(x.keyframe_states == y.keyframe_states);
+  }
+}
+
 TEST_CASE("a pg-collect killed while writing its output leaves no file under the final name", "[apps][pg-collect][atomic]") {
   test::TempDir dir;
   const fs::path out = dir.path / "play.h5";
