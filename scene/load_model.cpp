@@ -296,6 +296,15 @@ void LoadUrdf(const fs::path& root, const std::string& rel, Body* body, MeshCach
   urdf::ModelInterfaceSharedPtr u = urdf::parseURDF(text);
   console_bridge::restorePreviousOutputHandler();
   if (!u) Fail(full, "invalid URDF: " + (capture.first_error.empty() ? std::string("parse failed") : Cite(capture.first_error, 200)));
+  // urdfdom's links own their children: a loop is a shared_ptr cycle that would leak. Whatever
+  // happens below, the child lists are cleared when this function returns.
+  struct BreakCycles {
+    urdf::ModelInterfaceSharedPtr m;
+    ~BreakCycles() {
+      for (auto& [name, link] : m->links_)
+        if (link) link->child_links.clear(), link->child_joints.clear();
+    }
+  } break_cycles{u};
   if (!u->getRoot()) Fail(full, "invalid URDF: no root link");
   if (u->links_.size() > kMaxLinks) Fail(full, "invalid URDF: more than " + std::to_string(kMaxLinks) + " links");
   // Loops: urdfdom gives every link the last joint naming it as child, so a joint back to an
