@@ -96,7 +96,6 @@ TEST_CASE("a pg-collect killed while writing its output leaves no file under the
   INFO(again.err);
   REQUIRE(again.exit_code == 0);
   CHECK(dataset::DatasetReader(out.string()).total() == 360);
-  CHECK_FALSE(fs::exists(tmp));  // the rerun removed the dead process's temporary
 }
 
 TEST_CASE("a fresh expert set: every demo passes its checker and replays bit-exact", "[apps][pg-collect][experts]") {

@@ -331,17 +331,17 @@ TEST_CASE("absurd numbers in a model are refused with the element and the range"
     CHECK(what.find("collision shape") == std::string::npos);  // formerly: "needs a collision shape"
   }
   SECTION("a substep count that overflows int") {
-    m.Replace("playground.scene", "physics_hz 240", "physics_hz 3e10");
+    m.Replace("playground.scene", "physics_hz 120", "physics_hz 3e10");
     m.Replace("playground.scene", "control_hz 30", "control_hz 1");
     CHECK(LoadError(m.Scene()).find("physics_hz") != std::string::npos);
   }
   SECTION("too many substeps per control step") {
-    m.Replace("playground.scene", "physics_hz 240", "physics_hz 90000");
+    m.Replace("playground.scene", "physics_hz 120", "physics_hz 90000");
     m.Replace("playground.scene", "control_hz 30", "control_hz 1");
     CHECK(LoadError(m.Scene()).find("substeps") != std::string::npos);
   }
   SECTION("a huge motor force") {
-    m.Replace("playground.scene", "motor robot:joint1 kp 0.2 kd 1.0 max_force 80", "motor robot:joint1 kp 0.2 kd 1.0 max_force 1e30");
+    m.Replace("playground.scene", "motor robot:joint1 kp 0.4 kd 1.0 max_force 80", "motor robot:joint1 kp 0.4 kd 1.0 max_force 1e30");
     CHECK(LoadError(m.Scene()).find("max_force is 1e30") != std::string::npos);
   }
 }

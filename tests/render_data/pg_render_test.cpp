@@ -2,6 +2,8 @@
 // and pg-collect --obs rgb, which must write the same bytes as pg-collect followed by pg-render.
 #include <catch2/catch.hpp>
 
+#include <sstream>
+
 #include <csignal>
 #include <cstring>
 #include <fstream>
@@ -57,7 +59,12 @@ void CheckSameButImages(const dataset::Episode& a, const dataset::Episode& b) { 
 void CheckOneLineError(const test::ProcessResult& r, int code, const std::vector<std::string>& needles) {
   INFO(r.out << r.err);
   CHECK(r.exit_code == code);
-  CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+  // Progress lines (a line every few seconds on a slow machine) aside, exactly one line.
+  int lines = 0;
+  std::istringstream in(r.err);
+  for (std::string l; std::getline(in, l);)
+    if (l.find("/s, ETA") == std::string::npos) ++lines;
+  CHECK(lines == 1);
   for (const auto& n : needles) CHECK(r.err.find(n) != std::string::npos);
 }
 
