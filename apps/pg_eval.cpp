@@ -50,19 +50,9 @@ struct Options {
   eval::EvalOptions eval;
 };
 
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) Fail(path, "cannot read");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string ReadText(const std::string& path) { return ReadFileText(path); }
 
-std::string Num(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.17g", v);
-  return b;
-}
+std::string Num(double v) { return ExactNumber(v); }
 
 // models.json: what each evaluated model is (merging needs it without loading the models).
 std::string ModelsJson(const std::vector<eval::ModelInfo>& ms) {

@@ -18,13 +18,7 @@
 namespace pg {
 namespace {
 
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) Fail(path, "cannot read");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string ReadText(const std::string& path) { return ReadFileText(path); }
 
 int Latent(const std::string& model, const std::string& play, const std::string& expert, int windows, uint64_t seed,
            const std::string& out) {

@@ -1,6 +1,8 @@
 #include "core/files.h"
 
 #include <cerrno>
+#include <fstream>
+#include <sstream>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
@@ -110,6 +112,15 @@ void FileGroup::Commit() {
     }
   }
   files_.clear();
+}
+
+std::string ReadFileText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) Fail(path, std::string("cannot read: ") + std::strerror(errno));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) Fail(path, "read error");
+  return ss.str();
 }
 
 }  // namespace pg

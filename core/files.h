@@ -42,4 +42,7 @@ class FileGroup {
 // fsyncs and closes it. Returns 0 or the errno of the first failure; fd is closed either way.
 int WriteSyncClose(int fd, const std::string& bytes);
 
+// The whole file as bytes. Throws pg::Error naming `path` if it cannot be read.
+std::string ReadFileText(const std::string& path);
+
 }  // namespace pg

@@ -26,4 +26,10 @@ std::string JsonString(const std::string& s) {
   return o + "\"";
 }
 
+std::string ExactNumber(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.17g", v);
+  return b;
+}
+
 }  // namespace pg

@@ -16,11 +16,7 @@
 namespace pg::eval {
 namespace {
 
-std::string Num(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.17g", v);
-  return b;
-}
+std::string Num(double v) { return ExactNumber(v); }
 
 std::string Short(double v) {
   char b[32];

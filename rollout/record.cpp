@@ -14,11 +14,7 @@
 namespace pg::rollout {
 namespace {
 
-std::string Num(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
+std::string Num(double v) { return ExactNumber(v); }
 
 template <size_t N>
 void Append(std::vector<double>* v, const std::array<double, N>& a) {
