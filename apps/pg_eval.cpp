@@ -21,9 +21,9 @@
 #include "rollout/agents.h"
 #include "rollout/seeds.h"
 
-#ifdef PG_WITH_LEARNING
 #include <nlohmann/json.hpp>
 
+#ifdef PG_WITH_LEARNING
 #include "learning/policies.h"
 #endif
 
@@ -56,45 +56,29 @@ std::string Num(double v) { return ExactNumber(v); }
 
 // models.json: what each evaluated model is (merging needs it without loading the models).
 std::string ModelsJson(const std::vector<eval::ModelInfo>& ms) {
-  std::string s = "[";
-  for (size_t i = 0; i < ms.size(); ++i) {
-    const auto& m = ms[i];
-    s += std::string(i ? ",\n " : "\n ") + "{\"dir\": " + JsonString(m.dir) + ", \"method\": " + JsonString(m.method) +
-         ", \"label\": " + JsonString(m.label) + ", \"labels\": " + JsonString(m.labels) + ", \"input\": " +
-         JsonString(m.input) + ", \"image_size\": " + std::to_string(m.image_size) + ", \"train_seed\": " +
-         std::to_string(m.train_seed) + "}";
-  }
-  return s + "\n]\n";
+  nlohmann::ordered_json j = nlohmann::ordered_json::array();
+  for (const auto& m : ms)
+    j.push_back({{"dir", m.dir}, {"method", m.method}, {"label", m.label}, {"labels", m.labels}, {"input", m.input},
+                 {"image_size", m.image_size}, {"train_seed", m.train_seed}});
+  return j.dump(1) + "\n";
 }
 
-// Reads what ModelsJson wrote (one object per line, fixed key order).
 std::vector<eval::ModelInfo> ParseModelsJson(const std::string& text, const std::string& where) {
   std::vector<eval::ModelInfo> out;
-  std::istringstream in(text);
-  std::string line;
-  auto field = [&](const std::string& l, const std::string& key) -> std::string {
-    const std::string k = "\"" + key + "\": ";
-    const size_t p = l.find(k);
-    if (p == std::string::npos) Fail(where, "missing " + key);
-    size_t a = p + k.size();
-    if (l[a] == '"') {
-      const size_t e = l.find('"', a + 1);
-      return l.substr(a + 1, e - a - 1);
+  try {
+    for (const auto& e : nlohmann::json::parse(text)) {
+      eval::ModelInfo m;
+      m.dir = e.at("dir").get<std::string>();
+      m.method = e.at("method").get<std::string>();
+      m.label = e.at("label").get<std::string>();
+      m.labels = e.at("labels").get<std::string>();
+      m.input = e.at("input").get<std::string>();
+      m.image_size = e.at("image_size").get<int>();
+      m.train_seed = e.at("train_seed").get<uint64_t>();
+      out.push_back(m);
     }
-    const size_t e = l.find_first_of(",}", a);
-    return l.substr(a, e - a);
-  };
-  while (std::getline(in, line)) {
-    if (line.find("\"dir\"") == std::string::npos) continue;
-    eval::ModelInfo m;
-    m.dir = field(line, "dir");
-    m.method = field(line, "method");
-    m.label = field(line, "label");
-    m.labels = field(line, "labels");
-    m.input = field(line, "input");
-    m.image_size = std::stoi(field(line, "image_size"));
-    m.train_seed = std::stoull(field(line, "train_seed"));
-    out.push_back(m);
+  } catch (const nlohmann::json::exception& e) {
+    Fail(where, std::string("not a models.json (") + e.what() + ")");
   }
   if (out.empty()) Fail(where, "no models");
   return out;
@@ -185,13 +169,13 @@ int Videos(const Options& o, const std::shared_ptr<const scene::Model>& model, c
           ms[mi].factory ? ms[mi].factory->Make() : std::make_unique<rollout::ReplayPolicy>(inst.demo_actions);
       Capturing cap(owned.get());
       const rollout::EpisodeResult r = rollout::RunEpisode(&env, &cap, spec);
-      const int64_t job = static_cast<int64_t>(mi * instances.size() + ii);  // level 0
-      for (const auto& rec : records)
-        if (rec.job == job && rec.final_hash != r.final_hash) {
-          std::fprintf(stderr, "%s: error: rollout %lld re-ran to another final state (%s vs %s)\n", kApp,
-                       static_cast<long long>(job), HexDigest(r.final_hash).c_str(), HexDigest(rec.final_hash).c_str());
-          ++mismatches;
-        }
+      // Videos are made after a whole (unsharded) run, whose records are in job order.
+      const eval::RolloutRecord& rec = records.at(mi * instances.size() + ii);  // level 0
+      if (rec.final_hash != r.final_hash) {
+        std::fprintf(stderr, "%s: error: rollout %lld re-ran to another final state (%s vs %s)\n", kApp,
+                     static_cast<long long>(rec.job), HexDigest(r.final_hash).c_str(), HexDigest(rec.final_hash).c_str());
+        ++mismatches;
+      }
       rollout::Observation g = inst.goal_obs;
       goal_cam.Render(inst.final, &g);
       render::Image goal;

@@ -33,39 +33,37 @@ EpisodeResult RunEpisode(Env* env, Policy* policy, const EpisodeSpec& spec) {
   }
   std::vector<uint8_t> rgb;
   int rgb_h = 0, rgb_w = 0;
-  auto step = [&](const robot::Action& a, const Observation* before) {
+  // One observation per step: what the policy acts on, what the recorder's images are, and what
+  // the checker sees (the camera renders once per step, never for a discarded observation).
+  Observation obs = env->Observe();
+  auto step = [&](const robot::Action& a) {
     if (rec) {
-      if (before && !before->rgb.empty()) {
-        rgb.insert(rgb.end(), before->rgb.begin(), before->rgb.end());
-        rgb_h = before->rgb_height, rgb_w = before->rgb_width;
-      } else if (env->has_camera()) {
-        const Observation o = env->Observe();
-        rgb.insert(rgb.end(), o.rgb.begin(), o.rgb.end());
-        rgb_h = o.rgb_height, rgb_w = o.rgb_width;
+      if (!obs.rgb.empty()) {
+        rgb.insert(rgb.end(), obs.rgb.begin(), obs.rgb.end());
+        rgb_h = obs.rgb_height, rgb_w = obs.rgb_width;
       }
       rec->Step(env->world(), a);
       env->CountStep();
+      obs = env->Observe();
     } else {
-      env->Step(a);
+      obs = env->Step(a);
     }
     ++r.steps;
     if (spec.task >= 0) {
-      const bool ok = tasks::Success(static_cast<tasks::Task>(spec.task), check_start, check_goal, env->Snap());
+      const bool ok = tasks::Success(static_cast<tasks::Task>(spec.task), check_start, check_goal, SnapshotOf(obs));
       if (ok && r.first_success < 0) r.first_success = r.steps;
       r.success_end = ok;
     }
   };
   try {
     for (int64_t t = 0; t < spec.horizon && !policy->done(); ++t) {
-      const Observation obs = env->Observe();
-      const robot::Action a = policy->Act(obs);
-      step(a, &obs);
+      step(policy->Act(obs));
       if (spec.stop_on_success && r.first_success >= 0) break;
       if (spec.terminate && spec.terminate(*env, r.steps)) break;
     }
     if (spec.settle_steps > 0) {
       const robot::Action hold = env->controller().HoldAction(env->state());
-      for (int i = 0; i < spec.settle_steps; ++i) step(hold, nullptr);
+      for (int i = 0; i < spec.settle_steps; ++i) step(hold);
     }
   } catch (const Error& e) {
     Fail(where, e.what());

@@ -50,7 +50,8 @@ PerturbResult PerturbEndEffector(Env* env, double distance_m, Rng& rng, const Pe
   const physics::State s0 = env->state();
   const robot::Action hold = c.HoldAction(s0);
   const Eigen::Vector3d from(hold[0], hold[1], hold[2]);
-  const Eigen::Vector3d tcp0(c.Observe(s0)[0], c.Observe(s0)[1], c.Observe(s0)[2]);
+  const robot::Observation o0 = c.Observe(s0);
+  const Eigen::Vector3d tcp0(o0[0], o0[1], o0[2]);
   Eigen::VectorXd q_seed(arm.dofs());
   for (int j = 0; j < arm.dofs(); ++j) q_seed[j] = s0.motor_target[arm.motor_index()[j]];
   const Eigen::Matrix3d rot = robot::MatrixFromEuler(Eigen::Vector3d(hold[3], hold[4], hold[5])) * robot::GripperReference();

@@ -43,7 +43,7 @@ TEST_CASE("OrderedParallel: input order for every thread count, bounded window, 
   for (int threads : {1, 2, 4}) {
     std::vector<int64_t> seen;
     std::atomic<int64_t> in_flight_max{0};
-    int64_t consumed = 0;
+    std::atomic<int64_t> consumed{0};
     std::atomic<int64_t> started{0};
     rollout::OrderedParallel(
         200, threads, 3, [] { return 0; },
