@@ -47,6 +47,7 @@ struct Options {
   double max_perturb = -1, step = 0.05;
   int video = 0, video_size = 128;
   int64_t job = -1;
+  bool action_mode = false, plan_mean = false;  // learned policies: deterministic actions / plans
   eval::EvalOptions eval;
 };
 
@@ -88,6 +89,8 @@ std::string ConfigJson(const Options& o, const std::vector<eval::ModelInfo>& ms)
   std::string s = "{\"command\": " + JsonString(kApp) + ", \"tasks\": " + JsonString(o.tasks) + ", \"split\": " +
                   JsonString(o.split) + ", \"seed\": " + std::to_string(o.eval.seed) + ", \"horizon\": " +
                   std::to_string(o.eval.horizon) + ", \"stop_on_success\": " + (o.eval.stop_on_success ? "true" : "false") +
+                  ", \"action_mode\": " + (o.action_mode ? "true" : "false") + ", \"plan_mean\": " +
+                  (o.plan_mean ? "true" : "false") +
                   ", \"levels\": [";
   for (size_t i = 0; i < o.eval.levels.size(); ++i) s += (i ? ", " : "") + Num(o.eval.levels[i]);
   s += "], \"models\": [";
@@ -212,7 +215,7 @@ int Videos(const Options& o, const std::shared_ptr<const scene::Model>& model, c
 
 #ifdef PG_WITH_LEARNING
 // A pg-train run directory: what it is (config.json) and its policies (learning::LoadPolicies).
-eval::LoadedModel LoadTrained(const std::string& dir, int threads) {
+eval::LoadedModel LoadTrained(const std::string& dir, int threads, bool action_mode, bool plan_mean) {
   const std::string path = dir + "/config.json";
   nlohmann::json j;
   try {
@@ -238,6 +241,8 @@ eval::LoadedModel LoadTrained(const std::string& dir, int threads) {
   m.info.goal_conditioned = m.info.method == "lmp" || m.info.method == "gcbc";
   learning::PolicyOptions po;
   po.threads = threads;
+  po.action_mode = action_mode;
+  po.plan_mean = plan_mean;
   m.factory = std::shared_ptr<rollout::PolicyFactory>(learning::LoadPolicies(dir, po));
   return m;
 }
@@ -283,6 +288,9 @@ int EvalMain(int argc, char** argv) {
   app.add_option("--job", o.job, "Re-run one rollout (its job index in records.csv) and print its record");
   app.add_flag("--stop-on-success", o.eval.stop_on_success, "End a rollout at its first success (faster; success at "
                "the end is then not measured)");
+  app.add_flag("--action-mode", o.action_mode, "Learned policies act with the mode of their action distribution "
+               "instead of a sample");
+  app.add_flag("--plan-mean", o.plan_mean, "Play-LMP uses the proposal's mean plan instead of a sample");
   app.add_option("--scene", o.scene, "Scene file")->capture_default_str();
   try {
     app.parse(argc, argv);
@@ -343,7 +351,7 @@ int EvalMain(int argc, char** argv) {
   robot::Controller ctrl(model);
 #ifdef PG_WITH_LEARNING
   // Batch-1 policy steps on every worker thread: one torch thread each (torch's count is global).
-  eval::RegisterTrainedModelLoader([](const std::string& dir, int) { return LoadTrained(dir, 1); });
+  eval::RegisterTrainedModelLoader([&o](const std::string& dir, int) { return LoadTrained(dir, 1, o.action_mode, o.plan_mean); });
 #endif
   std::vector<eval::LoadedModel> ms;
   std::vector<eval::ModelInfo> infos;

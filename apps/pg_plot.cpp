@@ -43,8 +43,9 @@ int Latent(const std::string& model, const std::string& play, const std::string&
   return 0;
 }
 
-// summary.csv rows at perturbation 0: method label -> success.
-std::map<std::string, double> ReadSummary(const std::string& dir) {
+// summary.csv rows at perturbation 0: method label -> success. `labels`: only methods trained with
+// those labels ("unlabeled" = play, "labeled" = expert demos); empty = all.
+std::map<std::string, double> ReadSummary(const std::string& dir, const std::string& labels = "") {
   std::map<std::string, double> out;
   std::istringstream in(ReadText(dir + "/summary.csv"));
   std::string line;
@@ -54,7 +55,7 @@ std::map<std::string, double> ReadSummary(const std::string& dir) {
     std::stringstream ss(line);
     for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
     if (f.size() < 8) Fail(dir + "/summary.csv", "malformed row");
-    if (std::stod(f[4]) == 0) out[f[1]] = std::stod(f[7]);
+    if (std::stod(f[4]) == 0 && (labels.empty() || f[2] == labels)) out[f[1]] = std::stod(f[7]);
   }
   return out;
 }
@@ -65,11 +66,11 @@ int Ablation(const std::vector<std::string>& evals, const std::vector<std::strin
     const size_t eq = e.find('=');
     if (eq == std::string::npos) Fail("--eval", "expected MINUTES=DIR, got '" + e + "'");
     const double minutes = std::stod(e.substr(0, eq));
-    for (const auto& [label, v] : ReadSummary(e.substr(eq + 1))) pts[label].push_back({minutes, v});
+    for (const auto& [label, v] : ReadSummary(e.substr(eq + 1), "unlabeled")) pts[label].push_back({minutes, v});
   }
   std::map<std::string, double> lines;
   for (const auto& d : experts)
-    for (const auto& [label, v] : ReadSummary(d)) lines[label + " (expert data)"] = v;
+    for (const auto& [label, v] : ReadSummary(d, "labeled")) lines[label + " (expert data)"] = v;
   const auto png = eval::PlotAblation(pts, lines);
   WriteFileAtomic(out, std::string(png.begin(), png.end()));
   std::printf("wrote %s\n", out.c_str());

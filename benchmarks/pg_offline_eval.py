@@ -46,6 +46,12 @@ def main():
             p = pm.bin_probs(m, c["bins"], c["log_scale_min"])[0]  # [T, 8, bins]
             x = -1 + 2 * p.argmax(-1).numpy() / (c["bins"] - 1)
         pred = lo + (x + 1) / 2 * (hi - lo)
+        # Relative pose dimensions (learning/nets.h): the bin is an offset from the current pose.
+        rel = np.array([c.get("relative_pos", 0.0)] * 3 + [c.get("relative_rot", 0.0)] * 3 + [0.0, 0.0])
+        r = rel > 0
+        pred[:, r] = s[:-1, :8][:, r] + x[:, r] * rel[r]
+        pred[:, 5] = (pred[:, 5] + np.pi) % (2 * np.pi) - np.pi if rel[5] > 0 else pred[:, 5]
+        pred = np.clip(pred, lo, hi)
         err_pol.append(np.abs(pred - act))
         err_hold.append(np.abs(s[:-1, :8] - act))
     ep_, eh = np.concatenate(err_pol), np.concatenate(err_hold)

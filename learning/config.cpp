@@ -73,6 +73,8 @@ void CommonFields(CommonConfig& c, std::vector<Field>& f) {
   I("bins", c.bins, 2, 65536);
   D("log_scale_min", c.log_scale_min, -20.0, 0.0);
   I("image_embed", c.image_embed, 1, 4096);
+  D("relative_pos", c.relative_pos, 0.0, 1.0);
+  D("relative_rot", c.relative_rot, 0.0, 3.2);
   I("replan_every", c.replan_every, 1, 100000);
   I("log_every", c.log_every, 1, 1000000);
   I("val_every", c.val_every, 0, 1000000);

@@ -40,6 +40,13 @@ struct CommonConfig {
   double log_scale_min = -7.0;
   // Pixels (--obs rgb): conv encoder -> image embedding (the goal), proprioception concatenated.
   int image_embed = 64;
+  // Action frame. With relative_pos / relative_rot > 0 the end-effector position (3) / orientation
+  // (3) targets are learned relative to the current end-effector pose, over +-relative_pos m /
+  // +-relative_rot rad (0.08 and 0.5 give 0.6 mm and 3.9 mrad bins); the fingers stay absolute.
+  // 0 (default) = absolute targets over robot::Bounds(), as in the paper (5.3 mm bins in x): on the
+  // validation split relative targets did worse in closed loop (docs/learning.md).
+  double relative_pos = 0.0;
+  double relative_rot = 0.0;
   // Inference: the recurrent state (and LMP's plan) is renewed every replan_every steps.
   int replan_every = 32;
   // Bookkeeping.

@@ -11,7 +11,7 @@ namespace {
 void Embed(Net& net, const std::vector<EpisodeData>& eps, const std::vector<Window>& ws, const std::string& label_or_task,
            LatentPoints* out) {
   for (const Window& w : ws) {
-    const Batch b = MakeBatch(eps, {w}, false);
+    const Batch b = MakeBatch(eps, {w}, false, net->spec().config.common());
     torch::Tensor mu, logvar;
     net->Recognize(net->Features(b.states, b.images), &mu, &logvar);
     mu = mu.to(torch::kDouble).contiguous();

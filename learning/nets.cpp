@@ -1,5 +1,7 @@
 #include "learning/nets.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 
@@ -189,20 +191,47 @@ std::vector<std::pair<std::string, torch::Tensor>> NetImpl::NamedTensors() {
   return v;
 }
 
-torch::Tensor NormalizeActions(const torch::Tensor& a) {
+namespace {
+// Per action dimension: the half-range of a relative dimension, or 0 when it is absolute.
+std::array<double, kActionDim> RelativeRange(const CommonConfig& c) {
+  return {c.relative_pos, c.relative_pos, c.relative_pos, c.relative_rot, c.relative_rot, c.relative_rot, 0.0, 0.0};
+}
+double WrapPi(double x) { return x - 2.0 * M_PI * std::floor((x + M_PI) / (2.0 * M_PI)); }
+}  // namespace
+
+torch::Tensor NormalizeActions(const torch::Tensor& a, const torch::Tensor& states, const CommonConfig& c) {
   const auto& b = robot::Bounds();
-  std::vector<float> lo(b.lo.begin(), b.lo.end()), hi(b.hi.begin(), b.hi.end());
-  const torch::Tensor l = torch::from_blob(lo.data(), {kActionDim}).clone();
-  const torch::Tensor h = torch::from_blob(hi.data(), {kActionDim}).clone();
-  return (2.0 * (a - l) / (h - l) - 1.0).clamp(-1.0, 1.0);
+  const auto r = RelativeRange(c);
+  std::vector<torch::Tensor> cols;
+  for (int k = 0; k < kActionDim; ++k) {
+    const torch::Tensor ak = a.select(-1, k);
+    if (r[k] > 0) {
+      torch::Tensor d = ak - states.select(-1, k);
+      if (k >= 3) d = d - 2.0 * M_PI * torch::floor((d + M_PI) / (2.0 * M_PI));  // wrap to [-pi, pi)
+      cols.push_back(d / r[k]);
+    } else {
+      cols.push_back(2.0 * (ak - b.lo[k]) / (b.hi[k] - b.lo[k]) - 1.0);
+    }
+  }
+  return torch::stack(cols, -1).clamp(-1.0, 1.0);
 }
 
-void DenormalizeAction(const double* x, double* a) {
+void DenormalizeAction(const double* x, const float* state, const CommonConfig& c, double* a) {
   const auto& b = robot::Bounds();
-  for (int k = 0; k < kActionDim; ++k) a[k] = b.lo[k] + (x[k] + 1.0) * 0.5 * (b.hi[k] - b.lo[k]);
+  const auto r = RelativeRange(c);
+  for (int k = 0; k < kActionDim; ++k) {
+    if (r[k] > 0) {
+      a[k] = static_cast<double>(state[k]) + x[k] * r[k];
+      if (k == 5) a[k] = WrapPi(a[k]);
+    } else {
+      a[k] = b.lo[k] + (x[k] + 1.0) * 0.5 * (b.hi[k] - b.lo[k]);
+    }
+    a[k] = std::clamp(a[k], b.lo[k], b.hi[k]);
+  }
 }
 
-Batch MakeBatch(const std::vector<EpisodeData>& eps, const std::vector<Window>& ws, bool with_task) {
+Batch MakeBatch(const std::vector<EpisodeData>& eps, const std::vector<Window>& ws, bool with_task,
+                const CommonConfig& c) {
   const int64_t B = static_cast<int64_t>(ws.size()), T = ws.front().length;
   Batch b;
   b.states = torch::empty({B, T, kStateDim});
@@ -222,7 +251,7 @@ Batch MakeBatch(const std::vector<EpisodeData>& eps, const std::vector<Window>& 
       std::memcpy(b.images.data_ptr<uint8_t>() + i * T * img, &e.rgb[ws[i].start * img], img * T);
     tasks[i] = e.task;
   }
-  b.actions = NormalizeActions(acts);
+  b.actions = NormalizeActions(acts, b.states, c);
   if (with_task) b.task = torch::from_blob(tasks.data(), {B}, torch::kInt64).clone();
   return b;
 }

@@ -82,11 +82,17 @@ class NetImpl : public torch::nn::Module {
 };
 TORCH_MODULE(Net);
 
-// Actions <-> [-1, 1] with robot::Bounds().
-torch::Tensor NormalizeActions(const torch::Tensor& a);
-void DenormalizeAction(const double* x, double* a);
+// Actions <-> [-1, 1]: absolute dimensions with robot::Bounds(); with c.relative_pos / relative_rot
+// > 0 the pose dimensions as (action - current end-effector pose) over +-relative_* (orientation
+// differences wrapped to (-pi, pi]). `states` are the raw learner states [..., kStateDim] of the
+// same steps (their first 8 values are the end-effector pose and fingers, the action's layout).
+torch::Tensor NormalizeActions(const torch::Tensor& a, const torch::Tensor& states, const CommonConfig& c);
+// The inverse for one step; `state` = the raw learner state the action is taken in. The result is
+// inside robot::Bounds() (yaw wrapped, the rest clamped).
+void DenormalizeAction(const double* x, const float* state, const CommonConfig& c, double* a);
 
 // A batch of windows from episodes (images copied when the episodes have them).
-Batch MakeBatch(const std::vector<EpisodeData>& eps, const std::vector<Window>& windows, bool with_task);
+Batch MakeBatch(const std::vector<EpisodeData>& eps, const std::vector<Window>& windows, bool with_task,
+                const CommonConfig& c);
 
 }  // namespace pg::learning

@@ -90,7 +90,10 @@ class NetPolicy : public rollout::Policy {
     double x[kActionDim];
     ModlSample(one, c.bins, c.log_scale_min, rng_, opt_.action_mode, x);
     robot::Action a;
-    DenormalizeAction(x, a.data());
+    const auto sv = rollout::StateVector(obs);
+    float st[kStateDim];
+    for (int k = 0; k < kStateDim; ++k) st[k] = static_cast<float>(sv[k]);
+    DenormalizeAction(x, st, c, a.data());
     return a;
   }
 

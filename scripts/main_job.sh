@@ -29,12 +29,12 @@ done
 B=build
 if [ $full -eq 1 ]; then
   out=${out:-runs/full}
-  play_min=180; demos=100; val=10; test=10
+  play_min=${PG_PLAY_MINUTES:-180}; demos=${PG_DEMOS:-100}; val=10; test=10
   steps_lmp=${PG_STEPS_LMP:-20000}; steps_gcbc=${PG_STEPS_GCBC:-20000}; steps_bc=${PG_STEPS_BC:-3000}; steps_mtbc=${PG_STEPS_MTBC:-20000}
   lmp_seeds="1 2 3"; levels="0 0.05 0.1 0.15 0.2 0.25 0.3 0.35 0.4"; ablation="30 60 90 180"
 else
   out=${out:-runs/main}
-  play_min=60; demos=20; val=5; test=10
+  play_min=${PG_PLAY_MINUTES:-60}; demos=${PG_DEMOS:-20}; val=5; test=10
   steps_lmp=${PG_STEPS_LMP:-1000}; steps_gcbc=${PG_STEPS_GCBC:-800}; steps_bc=${PG_STEPS_BC:-80}; steps_mtbc=${PG_STEPS_MTBC:-800}
   lmp_seeds="1"; levels="0 0.1 0.2 0.3 0.4"; ablation=""
 fi
@@ -53,27 +53,71 @@ stage "collect: $play_min minutes of play"
 stage "collect: expert demos ($demos train / $val val / $test test per task)"
 [ -f "$out/expert.h5" ] || $B/pg-collect expert --demos "$demos" --val "$val" --test "$test" --seed 1 --threads "$threads" --out "$out/expert.h5"
 
-train() {  # method data steps seed dir
+# Training runs in $threads parallel lanes of one torch thread each: at these model sizes two
+# one-thread trainings do ~1.8x the work of one two-thread training (docs/learning.md). A model is
+# reproducible from its seed and thread count, so the lane layout never changes a result.
+train_cmd() {  # method data steps seed dir: the command that trains (or resumes) one model
   local dir="$5"
-  if [ -f "$dir/done" ]; then return 0; fi
   if [ -f "$dir/config.json" ]; then
-    $B/pg-train --resume "$dir"
+    echo "$B/pg-train --resume $dir"
   else
-    $B/pg-train --method "$1" --data "$2" --steps "$3" --seed "$4" --threads "$threads" --checkpoint-every 500 --out "$dir"
+    echo "$B/pg-train --method $1 --data $2 --steps $3 --seed $4 --threads 1 --checkpoint-every 500 --out $dir"
   fi
-  touch "$dir/done"
+}
+queue=()
+enqueue() {  # method data steps seed dir
+  [ -f "$5/done" ] || queue+=("$5|$(train_cmd "$@")")
+}
+run_queue() {  # runs the queued trainings, $threads at a time, with a progress line every 10 s
+  local running=() item dir cmd i line
+  while [ ${#queue[@]} -gt 0 ] || [ ${#running[@]} -gt 0 ]; do
+    while [ ${#running[@]} -lt "$threads" ] && [ ${#queue[@]} -gt 0 ]; do
+      item=${queue[0]}; queue=("${queue[@]:1}")
+      dir=${item%%|*}; cmd=${item#*|}
+      mkdir -p "$(dirname "$dir")"
+      echo "   start $(basename "$dir"): $cmd" >&2
+      ( $cmd > "$dir.log" 2>&1 && touch "$dir/done" ) &
+      running+=("$!|$dir")
+    done
+    sleep 10
+    local still=()
+    for i in "${running[@]}"; do
+      dir=${i#*|}
+      if kill -0 "${i%%|*}" 2>/dev/null; then
+        still+=("$i")
+        line=$(tr '\r' '\n' < "$dir.log" | grep -a 'step ' | tail -n 1 | sed 's/^pg-train //')
+        printf '   [%4ds] %-12s %s\n' $(( $(date +%s) - t0 )) "$(basename "$dir")" "$line" >&2
+      else
+        wait "${i%%|*}" || { echo "main_job.sh: error: training $dir failed (see $dir.log):" >&2; tail -n 3 "$dir.log" >&2; exit 1; }
+        echo "   done  $(basename "$dir")" >&2
+      fi
+    done
+    running=("${still[@]+"${still[@]}"}")
+  done
 }
 models=()
 for s in $lmp_seeds; do
-  stage "train: Play-LMP seed $s ($steps_lmp steps)"
-  train lmp "$out/play.h5" "$steps_lmp" "$s" "$out/models/lmp_s$s"; models+=("$out/models/lmp_s$s")
+  enqueue lmp "$out/play.h5" "$steps_lmp" "$s" "$out/models/lmp_s$s"; models+=("$out/models/lmp_s$s")
 done
-stage "train: Play-GCBC ($steps_gcbc steps)"
-train gcbc "$out/play.h5" "$steps_gcbc" 1 "$out/models/gcbc_s1"; models+=("$out/models/gcbc_s1")
-stage "train: BC, one policy per task ($steps_bc steps each)"
-train bc "$out/expert.h5" "$steps_bc" 1 "$out/models/bc_s1"; models+=("$out/models/bc_s1")
-stage "train: Multitask BC ($steps_mtbc steps)"
-train mtbc "$out/expert.h5" "$steps_mtbc" 1 "$out/models/mtbc_s1"; models+=("$out/models/mtbc_s1")
+for m in $ablation; do
+  [ "$m" = "$play_min" ] && continue  # the main models are the full-play point
+  mkdir -p "$out/ablation"
+  # Play is collected in independently seeded 10-minute slots: the first M minutes of the
+  # 180-minute set are exactly what --minutes M with the same seed collects.
+  if [ ! -f "$out/ablation/play_$m.h5" ]; then
+    stage "collect: the first $m minutes of play again, for the data ablation"
+    $B/pg-collect play --minutes "$m" --seed 1 --threads "$threads" --out "$out/ablation/play_$m.h5"
+  fi
+  enqueue lmp "$out/ablation/play_$m.h5" "$steps_lmp" 1 "$out/ablation/lmp_$m"
+done
+enqueue gcbc "$out/play.h5" "$steps_gcbc" 1 "$out/models/gcbc_s1"; models+=("$out/models/gcbc_s1")
+for m in $ablation; do
+  [ "$m" = "$play_min" ] || enqueue gcbc "$out/ablation/play_$m.h5" "$steps_gcbc" 1 "$out/ablation/gcbc_$m"
+done
+enqueue mtbc "$out/expert.h5" "$steps_mtbc" 1 "$out/models/mtbc_s1"; models+=("$out/models/mtbc_s1")
+enqueue bc "$out/expert.h5" "$steps_bc" 1 "$out/models/bc_s1"; models+=("$out/models/bc_s1")
+stage "train: Play-LMP (seeds $lmp_seeds, $steps_lmp steps), Play-GCBC ($steps_gcbc), Multitask BC ($steps_mtbc), BC (18 x $steps_bc)${ablation:+, ablation LMP/GCBC on $ablation min}; $threads at a time"
+run_queue
 
 stage "evaluate: 18 tasks, test split"
 [ -f "$out/eval/results.md" ] || $B/pg-eval --models "${models[@]}" --tasks "$out/expert.h5" --split test \
@@ -82,16 +126,21 @@ stage "robustness: levels $levels m"
 [ -f "$out/robustness/results.md" ] || $B/pg-robustness --models "${models[@]}" --tasks "$out/expert.h5" --split test \
     --levels $levels --threads "$threads" --stop-on-success --out "$out/robustness" > /dev/null
 
-for m in $ablation; do
-  stage "ablation: LMP and GCBC on the first $m minutes of play"
-  # Play is collected in independently seeded 10-minute slots: the first M minutes of the
-  # 180-minute set are exactly what --minutes M with the same seed collects.
-  [ -f "$out/ablation/play_$m.h5" ] || { mkdir -p "$out/ablation"; $B/pg-collect play --minutes "$m" --seed 1 --threads "$threads" --out "$out/ablation/play_$m.h5"; }
-  train lmp "$out/ablation/play_$m.h5" "$steps_lmp" 1 "$out/ablation/lmp_$m"
-  train gcbc "$out/ablation/play_$m.h5" "$steps_gcbc" 1 "$out/ablation/gcbc_$m"
-  [ -f "$out/ablation/eval_$m/results.md" ] || $B/pg-eval --models "$out/ablation/lmp_$m" "$out/ablation/gcbc_$m" \
-      --tasks "$out/expert.h5" --threads "$threads" --out "$out/ablation/eval_$m" > /dev/null
-done
+if [ -n "$ablation" ]; then
+  stage "ablation: evaluate LMP and GCBC trained on the first $ablation minutes of play"
+  abl=()
+  for m in $ablation; do
+    if [ "$m" = "$play_min" ]; then  # seed 1 of the main models, as at the other points
+      l=$out/models/lmp_s1; g=$out/models/gcbc_s1
+    else
+      l=$out/ablation/lmp_$m; g=$out/ablation/gcbc_$m
+    fi
+    [ -f "$out/ablation/eval_$m/results.md" ] || $B/pg-eval --models "$l" "$g" \
+        --tasks "$out/expert.h5" --threads "$threads" --out "$out/ablation/eval_$m" > /dev/null
+    abl+=("$m=$out/ablation/eval_$m")
+  done
+  [ -f "$out/ablation/ablation.png" ] || $B/pg-plot ablation --eval "${abl[@]}" --expert "$out/eval" --out "$out/ablation/ablation.png"
+fi
 
 stage "done in $(( $(date +%s) - t0 )) s: $out/eval/results.md, $out/robustness/robustness.png"
 sed -n '/## 18-task success/,/## Per task/p' "$out/eval/results.md" | sed '$d'

@@ -164,3 +164,63 @@ TEST_CASE("Gaussian KL matches its closed form and a Monte Carlo estimate") {
   // Identical distributions: 0.
   CHECK(GaussianKl(T(mq), T(lq), T(mq), T(lq)).item<double>() == Approx(0.0).margin(1e-12));
 }
+
+#include "learning/config.h"
+#include "learning/nets.h"
+#include "robot/spaces.h"
+
+TEST_CASE("Action frames: absolute and relative targets round-trip through the bins, yaw wraps") {
+  Rng rng(11);
+  const auto& b = robot::Bounds();
+  for (const bool relative : {false, true}) {
+    CommonConfig c;
+    c.relative_pos = relative ? 0.08 : 0.0;
+    c.relative_rot = relative ? 0.5 : 0.0;
+    const int n = 200;
+    std::vector<float> a(n * kActionDim), s(n * kStateDim, 0.0f);
+    for (int i = 0; i < n; ++i) {
+      for (int k = 0; k < 8; ++k) {
+        // Current pose anywhere in bounds; the target within a few cm / 0.3 rad of it (inside the
+        // relative range), yaw across the +-pi seam for some rows.
+        const double cur = rng.Uniform(b.lo[k] * 0.9, b.hi[k] * 0.9);
+        double tgt = k < 3 ? cur + rng.Uniform(-0.05, 0.05) : k < 6 ? cur + rng.Uniform(-0.3, 0.3) : rng.Uniform(0, 0.045);
+        if (k < 6) tgt = std::clamp(tgt, b.lo[k], b.hi[k]);
+        s[i * kStateDim + k] = static_cast<float>(cur);
+        a[i * kActionDim + k] = static_cast<float>(tgt);
+      }
+      if (i % 4 == 0) {  // yaw 3.1 -> target -3.1 is a 0.08 rad turn, not 6.2
+        s[i * kStateDim + 5] = 3.1f;
+        a[i * kActionDim + 5] = -3.1f;
+      }
+    }
+    const torch::Tensor at = torch::from_blob(a.data(), {n, kActionDim}).clone();
+    const torch::Tensor st = torch::from_blob(s.data(), {n, kStateDim}).clone();
+    const torch::Tensor x = QuantizeToBins(NormalizeActions(at, st, c), c.bins).contiguous();
+    REQUIRE(x.abs().max().item<float>() <= 1.0f);
+    const float* xp = x.data_ptr<float>();
+    double worst_pos = 0, worst_rot = 0;
+    for (int i = 0; i < n; ++i) {
+      double xd[kActionDim], back[kActionDim];
+      for (int k = 0; k < kActionDim; ++k) xd[k] = xp[i * kActionDim + k];
+      DenormalizeAction(xd, &s[i * kStateDim], c, back);
+      for (int k = 0; k < kActionDim; ++k) {
+        REQUIRE(back[k] >= b.lo[k]);
+        REQUIRE(back[k] <= b.hi[k]);
+        double e = std::abs(back[k] - a[i * kActionDim + k]);
+        if (k >= 3 && k < 6) e = std::min(e, 2 * M_PI - e);
+        if (k >= 3 && k < 6) worst_rot = std::max(worst_rot, e);
+        else worst_pos = std::max(worst_pos, e);
+      }
+    }
+    // Half a bin: relative 0.08 / 255 = 0.31 mm and 0.5 / 255 = 2 mrad; absolute 1.35 m / 255 / 2 =
+    // 2.6 mm (x) and 2 pi / 255 / 2 = 12 mrad (yaw).
+    if (relative) {
+      CHECK(worst_pos < 0.00032 + 1e-6);
+      CHECK(worst_rot < 0.0020 + 1e-5);
+    } else {
+      CHECK(worst_pos < 0.0027);
+      CHECK(worst_pos > 0.001);  // the absolute frame really is coarser
+      CHECK(worst_rot < 0.0124);
+    }
+  }
+}

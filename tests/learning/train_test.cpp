@@ -118,7 +118,7 @@ TEST_CASE("Same seed -> identical weights, another seed -> different, and save -
   const WindowSampler ws({120}, 12, 12);
   Rng r(4);
   std::vector<Window> w = {ws.Draw(r, 12), ws.Draw(r, 12)};
-  const Batch batch = MakeBatch(td.train, w, false);
+  const Batch batch = MakeBatch(td.train, w, false, spec.config.common());
   const torch::Tensor eps = torch::randn({2, 4}, torch::TensorOptions().dtype(torch::kFloat32));
   torch::NoGradGuard ng;
   const Losses l1 = net->Loss(batch, eps), l2 = back->Loss(batch, eps);
