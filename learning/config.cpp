@@ -107,6 +107,14 @@ std::string Num(double x) {
 AnyConfig DefaultConfig(Method m) {
   AnyConfig c;
   c.method = m;
+  if (UsesPlay(m)) {
+    // Play windows of 2.1-5.3 s: goals as far ahead as the evaluation's (a demo's end, 3.3 s on
+    // average). Chosen on the validation split: GCBC with [64, 160] reached 12.2% after 2500
+    // steps, with [32, 64] 2.2% after 4000 (docs/learning.md). Demos are too short for this, so
+    // BC and Multitask BC keep [32, 64].
+    c.common().kappa_low = 64;
+    c.common().kappa_high = 160;
+  }
   return c;
 }
 

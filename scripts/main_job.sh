@@ -9,8 +9,9 @@
 #
 # default  ~30 minutes on 2 cores: 60 min of play, 20/5/10 expert demos per task, short training,
 #          robustness at 0, 0.1, ..., 0.4 m.
-# --full   the paper-scale experiment: 180 min of play, 100/10/10 demos per task, long training,
-#          3 LMP seeds, robustness at 0, 0.05, ..., 0.4 m, and the data ablation (30/60/90/180 min).
+# --full   the paper-scale experiment: 180 min of play, 100/10/10 demos per task, training steps
+#          as chosen on the validation split (docs/learning.md), 3 LMP seeds, robustness at 0,
+#          0.05, ..., 0.4 m (4 methods: LMP seed 1), and the data ablation (30/60/90/180 min).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 full=0
@@ -21,7 +22,7 @@ while [ $# -gt 0 ]; do
     --full) full=1 ;;
     --out) out="$2"; shift ;;
     --threads) threads="$2"; shift ;;
-    -h|--help) sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "main_job.sh: error: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift
@@ -30,12 +31,12 @@ B=build
 if [ $full -eq 1 ]; then
   out=${out:-runs/full}
   play_min=${PG_PLAY_MINUTES:-180}; demos=${PG_DEMOS:-100}; val=10; test=10
-  steps_lmp=${PG_STEPS_LMP:-20000}; steps_gcbc=${PG_STEPS_GCBC:-20000}; steps_bc=${PG_STEPS_BC:-3000}; steps_mtbc=${PG_STEPS_MTBC:-20000}
+  steps_lmp=${PG_STEPS_LMP:-1500}; steps_gcbc=${PG_STEPS_GCBC:-1500}; steps_bc=${PG_STEPS_BC:-150}; steps_mtbc=${PG_STEPS_MTBC:-1500}
   lmp_seeds="1 2 3"; levels="0 0.05 0.1 0.15 0.2 0.25 0.3 0.35 0.4"; ablation="30 60 90 180"
 else
   out=${out:-runs/main}
   play_min=${PG_PLAY_MINUTES:-60}; demos=${PG_DEMOS:-20}; val=5; test=10
-  steps_lmp=${PG_STEPS_LMP:-1000}; steps_gcbc=${PG_STEPS_GCBC:-800}; steps_bc=${PG_STEPS_BC:-80}; steps_mtbc=${PG_STEPS_MTBC:-800}
+  steps_lmp=${PG_STEPS_LMP:-1200}; steps_gcbc=${PG_STEPS_GCBC:-1200}; steps_bc=${PG_STEPS_BC:-80}; steps_mtbc=${PG_STEPS_MTBC:-800}
   lmp_seeds="1"; levels="0 0.1 0.2 0.3 0.4"; ablation=""
 fi
 mkdir -p "$out"
@@ -99,35 +100,32 @@ models=()
 for s in $lmp_seeds; do
   enqueue lmp "$out/play.h5" "$steps_lmp" "$s" "$out/models/lmp_s$s"; models+=("$out/models/lmp_s$s")
 done
-for m in $ablation; do
-  [ "$m" = "$play_min" ] && continue  # the main models are the full-play point
-  mkdir -p "$out/ablation"
-  # Play is collected in independently seeded 10-minute slots: the first M minutes of the
-  # 180-minute set are exactly what --minutes M with the same seed collects.
-  if [ ! -f "$out/ablation/play_$m.h5" ]; then
-    stage "collect: the first $m minutes of play again, for the data ablation"
-    $B/pg-collect play --minutes "$m" --seed 1 --threads "$threads" --out "$out/ablation/play_$m.h5"
-  fi
-  enqueue lmp "$out/ablation/play_$m.h5" "$steps_lmp" 1 "$out/ablation/lmp_$m"
-done
 enqueue gcbc "$out/play.h5" "$steps_gcbc" 1 "$out/models/gcbc_s1"; models+=("$out/models/gcbc_s1")
-for m in $ablation; do
-  [ "$m" = "$play_min" ] || enqueue gcbc "$out/ablation/play_$m.h5" "$steps_gcbc" 1 "$out/ablation/gcbc_$m"
-done
 enqueue mtbc "$out/expert.h5" "$steps_mtbc" 1 "$out/models/mtbc_s1"; models+=("$out/models/mtbc_s1")
 enqueue bc "$out/expert.h5" "$steps_bc" 1 "$out/models/bc_s1"; models+=("$out/models/bc_s1")
-stage "train: Play-LMP (seeds $lmp_seeds, $steps_lmp steps), Play-GCBC ($steps_gcbc), Multitask BC ($steps_mtbc), BC (18 x $steps_bc)${ablation:+, ablation LMP/GCBC on $ablation min}; $threads at a time"
+stage "train: Play-LMP (seeds $lmp_seeds, $steps_lmp steps), Play-GCBC ($steps_gcbc), Multitask BC ($steps_mtbc), BC (18 x $steps_bc); $threads at a time"
 run_queue
 
 stage "evaluate: 18 tasks, test split"
 [ -f "$out/eval/results.md" ] || $B/pg-eval --models "${models[@]}" --tasks "$out/expert.h5" --split test \
     --threads "$threads" --video 1 --out "$out/eval" > /dev/null
 stage "robustness: levels $levels m"
-[ -f "$out/robustness/results.md" ] || $B/pg-robustness --models "${models[@]}" --tasks "$out/expert.h5" --split test \
+rmodels=("$out/models/lmp_s1" "$out/models/gcbc_s1" "$out/models/bc_s1" "$out/models/mtbc_s1")
+[ -f "$out/robustness/results.md" ] || $B/pg-robustness --models "${rmodels[@]}" --tasks "$out/expert.h5" --split test \
     --levels $levels --threads "$threads" --stop-on-success --out "$out/robustness" > /dev/null
 
 if [ -n "$ablation" ]; then
-  stage "ablation: evaluate LMP and GCBC trained on the first $ablation minutes of play"
+  stage "ablation: LMP and GCBC on the first $ablation minutes of play"
+  mkdir -p "$out/ablation"
+  for m in $ablation; do
+    [ "$m" = "$play_min" ] && continue  # the main models are the full-play point
+    # Play is collected in independently seeded 10-minute slots: the first M minutes of the
+    # 180-minute set are exactly what --minutes M with the same seed collects.
+    [ -f "$out/ablation/play_$m.h5" ] || $B/pg-collect play --minutes "$m" --seed 1 --threads "$threads" --out "$out/ablation/play_$m.h5"
+    enqueue lmp "$out/ablation/play_$m.h5" "$steps_lmp" 1 "$out/ablation/lmp_$m"
+    enqueue gcbc "$out/ablation/play_$m.h5" "$steps_gcbc" 1 "$out/ablation/gcbc_$m"
+  done
+  run_queue
   abl=()
   for m in $ablation; do
     if [ "$m" = "$play_min" ]; then  # seed 1 of the main models, as at the other points
