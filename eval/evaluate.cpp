@@ -139,11 +139,72 @@ std::vector<RolloutRecord> RunEvaluation(const std::shared_ptr<const scene::Mode
   return out;
 }
 
+namespace {
+// RFC 4180: a field with a comma, quote or line break is quoted, quotes doubled.
+std::string CsvField(const std::string& f) {
+  if (f.find_first_of(",\"\r\n") == std::string::npos) return f;
+  std::string q = "\"";
+  for (char c : f) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+// The rows of a CSV text (quoted fields may hold commas, quotes and line breaks); the line number
+// where each row starts in `lines`.
+std::vector<std::vector<std::string>> CsvRows(const std::string& text, std::vector<int>* lines, const std::string& where) {
+  std::vector<std::vector<std::string>> rows;
+  std::vector<std::string> row;
+  std::string field;
+  bool quoted = false, any = false;
+  int line = 1, row_line = 1;
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < text.size() && text[i + 1] == '"') {
+        field += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        if (c == '\n') ++line;
+        field += c;
+      }
+    } else if (c == '"' && field.empty()) {
+      quoted = any = true;
+    } else if (c == ',') {
+      row.push_back(field);
+      field.clear();
+      any = true;
+    } else if (c == '\n' || c == '\r') {
+      if (c == '\r' && i + 1 < text.size() && text[i + 1] == '\n') ++i;
+      if (any || !field.empty()) {
+        row.push_back(field);
+        rows.push_back(row);
+        lines->push_back(row_line);
+      }
+      row.clear();
+      field.clear();
+      any = false;
+      row_line = ++line;
+    } else {
+      field += c;
+      any = true;
+    }
+  }
+  if (quoted) Fail(where + ":" + std::to_string(row_line), "unterminated quoted field");
+  if (any || !field.empty()) {
+    row.push_back(field);
+    rows.push_back(row);
+    lines->push_back(row_line);
+  }
+  return rows;
+}
+}  // namespace
+
 std::string RecordsCsv(const std::vector<RolloutRecord>& records) {
   std::string s = "job,model,method,task,demo,demo_index,perturb_m,seed,success,success_end,first_success,steps,"
                   "final_hash,perturb_achieved_m,perturb_redraws\n";
   for (const auto& r : records) {
-    s += std::to_string(r.job) + "," + r.model + "," + r.method + "," + r.task + "," + r.demo + "," +
+    s += std::to_string(r.job) + "," + CsvField(r.model) + "," + CsvField(r.method) + "," + CsvField(r.task) + "," +
+         CsvField(r.demo) + "," +
          std::to_string(r.demo_index) + "," + Num(r.perturb_m) + "," + std::to_string(r.seed) + "," +
          (r.success ? "1" : "0") + "," + (r.success_end ? "1" : "0") + "," + std::to_string(r.first_success) + "," +
          std::to_string(r.steps) + "," + HexDigest(r.final_hash) + "," + Num(r.perturb_achieved_m) + "," +
@@ -154,19 +215,13 @@ std::string RecordsCsv(const std::vector<RolloutRecord>& records) {
 
 std::vector<RolloutRecord> ParseRecordsCsv(const std::string& text, const std::string& where) {
   std::vector<RolloutRecord> out;
-  std::istringstream in(text);
-  std::string line;
-  int n = 0;
-  while (std::getline(in, line)) {
-    ++n;
-    if (n == 1) {
-      if (line.rfind("job,model,method,", 0) != 0) Fail(where, "not a records.csv (header: " + line.substr(0, 60) + ")");
-      continue;
-    }
-    if (line.empty()) continue;
-    std::vector<std::string> f;
-    std::stringstream ss(line);
-    for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+  std::vector<int> lines;
+  const auto rows = CsvRows(text, &lines, where);
+  if (rows.empty() || rows[0].size() < 3 || rows[0][0] != "job" || rows[0][1] != "model" || rows[0][2] != "method")
+    Fail(where, "not a records.csv (header: " + text.substr(0, std::min<size_t>(text.find('\n'), 60)) + ")");
+  for (size_t k = 1; k < rows.size(); ++k) {
+    const std::vector<std::string>& f = rows[k];
+    const int n = lines[k];
     const std::string at = where + ":" + std::to_string(n);
     if (f.size() != 15) Fail(at, "expected 15 columns, got " + std::to_string(f.size()));
     try {

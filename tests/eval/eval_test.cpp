@@ -142,3 +142,42 @@ TEST_CASE("pg-eval: bad input gives one line and exit 2", "[eval][bad-input]") {
     CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
   }
 }
+
+#include "eval/evaluate.h"
+
+TEST_CASE("records.csv: model paths with commas, quotes and line breaks survive a round trip", "[eval][records]") {
+  std::vector<eval::RolloutRecord> rs(3);
+  const std::vector<std::string> names = {"runs/a,b/lmp_s1", "runs/\"quoted\"/gcbc", "runs/two\nlines"};
+  for (size_t i = 0; i < rs.size(); ++i) {
+    rs[i].job = static_cast<int64_t>(i);
+    rs[i].model = names[i];
+    rs[i].method = "lmp";
+    rs[i].task = "push_red";
+    rs[i].demo = "demo_" + std::to_string(i);
+    rs[i].demo_index = static_cast<int>(i);
+    rs[i].perturb_m = 0.05 * static_cast<double>(i);
+    rs[i].seed = 12345678901234567ull + i;
+    rs[i].success = i % 2 == 0;
+    rs[i].first_success = rs[i].success ? 17 : -1;
+    rs[i].steps = 300;
+    rs[i].final_hash = 0xabcdef0123456789ull - i;
+  }
+  const std::string csv = eval::RecordsCsv(rs);
+  const auto back = eval::ParseRecordsCsv(csv, "r.csv");
+  REQUIRE(back.size() == rs.size());
+  for (size_t i = 0; i < rs.size(); ++i) {
+    CHECK(back[i].model == rs[i].model);
+    CHECK(back[i].job == rs[i].job);
+    CHECK(back[i].perturb_m == rs[i].perturb_m);
+    CHECK(back[i].seed == rs[i].seed);
+    CHECK(back[i].success == rs[i].success);
+    CHECK(back[i].final_hash == rs[i].final_hash);
+  }
+  // A damaged file still fails in one line naming the file and the line.
+  try {
+    eval::ParseRecordsCsv(csv.substr(0, csv.size() - 20) + "\"unterminated\n", "r.csv");
+    FAIL("no error");
+  } catch (const Error& e) {
+    CHECK(std::string(e.what()).rfind("r.csv:", 0) == 0);
+  }
+}
