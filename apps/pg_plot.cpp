@@ -2,6 +2,7 @@
 //   pg-plot latent   --model LMP_DIR --play play.h5 --tasks expert.h5 --out DIR   (Fig. 6)
 //   pg-plot ablation --eval 30=DIR 60=DIR ... --out FILE.png                      (Fig. 5)
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -22,6 +23,9 @@ std::string ReadText(const std::string& path) { return ReadFileText(path); }
 
 int Latent(const std::string& model, const std::string& play, const std::string& expert, int windows, uint64_t seed,
            const std::string& out) {
+  std::error_code ec;
+  std::filesystem::create_directories(out, ec);
+  if (ec) Fail(out, "cannot create the output directory (" + ec.message() + ")");
   const learning::LatentPoints pts = learning::EmbedPlans(model, play, windows, seed, expert);
   eval::TsneOptions o;
   o.seed = seed;

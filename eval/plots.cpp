@@ -141,23 +141,49 @@ std::vector<uint8_t> PlotLatent(const std::vector<std::array<double, 2>>& xy, co
   };
   std::vector<std::string> names;
   for (tasks::Task t : tasks::AllTasks()) names.push_back(tasks::Name(t));
+  // Kelly's colours of maximum contrast (grey left out: it is the play windows'), as BGR; the
+  // marker shape tells the task family apart as well: grasp and shelf (circle), door and drawer
+  // (square), block pushes and turns (triangle), buttons (diamond).
+  static const int kRgb[18] = {0xBE0032, 0xF38400, 0xF3C300, 0x0067A5, 0xA1CAF1, 0x008856, 0x8DB600, 0x875692, 0xE68FAC,
+                               0xE25822, 0x2B3D26, 0x604E97, 0x882D17, 0xF99379, 0xB3446C, 0x654522, 0xDCD300, 0xC2B280};
   auto colour = [&](size_t k) {
-    cv::Mat hsv(1, 1, CV_8UC3, cv::Scalar(static_cast<int>(180 * k / names.size()), 220, 210)), bgr;
-    cv::cvtColor(hsv, bgr, cv::COLOR_HSV2BGR);
-    const cv::Vec3b c = bgr.at<cv::Vec3b>(0, 0);
-    return cv::Scalar(c[0], c[1], c[2]);
+    const int c = kRgb[k % 18];
+    return cv::Scalar(c & 0xff, (c >> 8) & 0xff, (c >> 16) & 0xff);
+  };
+  auto family = [&](size_t k) {
+    const std::string& n = names[k];
+    if (n.rfind("grasp", 0) == 0 || n.find("shelf") != std::string::npos) return 0;
+    if (n.find("sliding") != std::string::npos || n.find("drawer") != std::string::npos) return 1;
+    if (n.rfind("push", 0) == 0) return 3;
+    return 2;
+  };
+  auto marker = [&](const cv::Point& c, size_t k, int r) {
+    const cv::Scalar col = colour(k);
+    switch (family(k)) {
+      case 0: cv::circle(img, c, r, col, cv::FILLED, cv::LINE_AA); break;
+      case 1: cv::rectangle(img, c - cv::Point(r, r), c + cv::Point(r, r), col, cv::FILLED, cv::LINE_AA); break;
+      case 2: {
+        std::vector<cv::Point> t = {c + cv::Point(0, -r - 1), c + cv::Point(r + 1, r), c + cv::Point(-r - 1, r)};
+        cv::fillConvexPoly(img, t, col, cv::LINE_AA);
+        break;
+      }
+      default: {
+        std::vector<cv::Point> d = {c + cv::Point(0, -r - 1), c + cv::Point(r + 1, 0), c + cv::Point(0, r + 1), c + cv::Point(-r - 1, 0)};
+        cv::fillConvexPoly(img, d, col, cv::LINE_AA);
+      }
+    }
   };
   for (size_t i = 0; i < xy.size(); ++i)
     if (label[i] == "play") cv::circle(img, P(xy[i]), 2, {190, 190, 190}, cv::FILLED, cv::LINE_AA);
   for (size_t i = 0; i < xy.size(); ++i) {
     const auto it = std::find(names.begin(), names.end(), label[i]);
-    if (it != names.end()) cv::circle(img, P(xy[i]), 5, colour(it - names.begin()), cv::FILLED, cv::LINE_AA);
+    if (it != names.end()) marker(P(xy[i]), static_cast<size_t>(it - names.begin()), 5);
   }
   cv::putText(img, "latent plans (t-SNE): play windows (grey), validation demos by task", {20, 24},
               cv::FONT_HERSHEY_SIMPLEX, 0.55, {0, 0, 0}, 1, cv::LINE_AA);
   for (size_t k = 0; k < names.size(); ++k) {
     const int y = 60 + static_cast<int>(k) * 30;
-    cv::circle(img, {plot + 40, y}, 6, colour(k), cv::FILLED, cv::LINE_AA);
+    marker({plot + 40, y}, k, 6);
     cv::putText(img, names[k], {plot + 55, y + 5}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {0, 0, 0}, 1, cv::LINE_AA);
   }
   return Encode(img);
