@@ -86,10 +86,14 @@ run_queue() {  # runs the queued trainings, $threads at a time, with a progress 
       dir=${i#*|}
       if kill -0 "${i%%|*}" 2>/dev/null; then
         still+=("$i")
-        line=$(tr '\r' '\n' < "$dir.log" | grep -a 'step ' | tail -n 1 | sed 's/^pg-train //')
+        line=$(tr '\r' '\n' < "$dir.log" | { grep -a 'step ' || true; } | tail -n 1 | sed 's/^pg-train //')
         printf '   [%4ds] %-12s %s\n' $(( $(date +%s) - t0 )) "$(basename "$dir")" "$line" >&2
       else
-        wait "${i%%|*}" || { echo "main_job.sh: error: training $dir failed (see $dir.log):" >&2; tail -n 3 "$dir.log" >&2; exit 1; }
+        if ! wait "${i%%|*}"; then
+          echo "main_job.sh: error: training $dir failed (see $dir.log):" >&2; tail -n 3 "$dir.log" >&2
+          for j in "${running[@]}"; do kill "${j%%|*}" 2>/dev/null || true; done  # no orphans
+          exit 1
+        fi
         echo "   done  $(basename "$dir")" >&2
       fi
     done
@@ -109,6 +113,9 @@ run_queue
 stage "evaluate: 18 tasks, test split"
 [ -f "$out/eval/results.md" ] || $B/pg-eval --models "${models[@]}" --tasks "$out/expert.h5" --split test \
     --threads "$threads" --video 1 --out "$out/eval" > /dev/null
+stage "latent plans: t-SNE of 512 play windows and the validation demos (Play-LMP seed 1)"
+[ -f "$out/latent/latent.png" ] || $B/pg-plot latent --model "$out/models/lmp_s1" --play "$out/play.h5" --tasks "$out/expert.h5" \
+    --out "$out/latent" > /dev/null
 stage "robustness: levels $levels m"
 rmodels=("$out/models/lmp_s1" "$out/models/gcbc_s1" "$out/models/bc_s1" "$out/models/mtbc_s1")
 [ -f "$out/robustness/results.md" ] || $B/pg-robustness --models "${rmodels[@]}" --tasks "$out/expert.h5" --split test \
