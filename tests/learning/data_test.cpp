@@ -69,7 +69,9 @@ TEST_CASE("Configs: round trip, unknown keys, ranges and types fail in one line 
   const AnyConfig c = ParseConfig(Method::kLmp, R"({"beta": 0.05, "kappa_low": 20})", "c.json");
   CHECK(c.lmp.beta == 0.05);
   CHECK(c.lmp.kappa_low == 20);
-  CHECK(c.lmp.kappa_high == 64);
+  CHECK(c.lmp.kappa_high == 160);  // keys left out keep the method's default (play: [64, 160])
+  CHECK(DefaultConfig(Method::kBc).bc.kappa_high == 64);
+  CHECK(DefaultConfig(Method::kGcbc).gcbc.kappa_low == 64);
   auto err = [](Method m, const std::string& text) {
     try {
       ParseConfig(m, text, "bad.json");
