@@ -11,7 +11,7 @@ run=$1; dst=$2
 [ -f "$run/main_job.json" ] || { echo "publish_results.sh: error: $run/main_job.json: not a main-job run directory" >&2; exit 2; }
 mkdir -p "$dst/curves"
 cp "$run/main_job.json" "$dst/"
-[ -f "$run/main_job.log" ] && tr '\r' '\n' < "$run/main_job.log" | grep -v '^ *\[ *[0-9]*s\] ' > "$dst/main_job.log" || true
+[ -f "$run/main_job.log" ] && tr '\r' '\n' < "$run/main_job.log" | grep -a -v -E '^ *\[ *[0-9]+s\] |rollouts \(|demos \(|steps \(|frames \(' > "$dst/main_job.log" || true
 for d in "$run"/models/* "$run"/ablation/lmp_* "$run"/ablation/gcbc_*; do
   [ -d "$d" ] || continue
   name=$(basename "$d")
