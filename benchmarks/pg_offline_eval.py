@@ -50,7 +50,8 @@ def main():
         rel = np.array([c.get("relative_pos", 0.0)] * 3 + [c.get("relative_rot", 0.0)] * 3 + [0.0, 0.0])
         r = rel > 0
         pred[:, r] = s[:-1, :8][:, r] + x[:, r] * rel[r]
-        pred[:, 5] = (pred[:, 5] + np.pi) % (2 * np.pi) - np.pi if rel[5] > 0 else pred[:, 5]
+        if rel[5] > 0:
+            pred[:, 5] = (pred[:, 5] + np.pi) % (2 * np.pi) - np.pi
         pred = np.clip(pred, lo, hi)
         err_pol.append(np.abs(pred - act))
         err_hold.append(np.abs(s[:-1, :8] - act))

@@ -94,9 +94,6 @@ NetSpec SpecFromJson(const std::string& text, const std::string& where, int* tas
     for (float v : s.norm.std)
       if (!(v > 0) || !std::isfinite(v)) Fail(where, "key 'norm_std': values must be finite and > 0");
     s.config = ParseConfig(m, j.at("config").dump(), where + ": config");
-    // Models written before the relative action frame existed learned absolute targets.
-    if (!j.at("config").contains("relative_pos")) s.config.common().relative_pos = 0.0;
-    if (!j.at("config").contains("relative_rot")) s.config.common().relative_rot = 0.0;
     const int t = j.at("task").is_null() ? -1 : TaskIndex(j.at("task").get<std::string>());
     if (!j.at("task").is_null() && t < 0) Fail(where, "key 'task': unknown task");
     if (task) *task = t;

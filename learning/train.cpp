@@ -277,9 +277,6 @@ Resolved ReadRunConfig(const std::string& dir) {
     r.o.checkpoint_every = j.at("checkpoint_every").get<int64_t>();
     r.o.tasks = j.at("tasks").get<std::vector<std::string>>();
     r.config = ParseConfig(r.o.method, j.at("config").dump(), p + ": config");
-    // Runs started before the relative action frame existed learn absolute targets.
-    if (!j.at("config").contains("relative_pos")) r.config.common().relative_pos = 0.0;
-    if (!j.at("config").contains("relative_rot")) r.config.common().relative_rot = 0.0;
     const std::string hash = j.at("dataset_hash").get<std::string>();
     if (HexDigest(FileHash(r.o.data)) != hash)
       Fail(r.o.data, "dataset changed since the run started (hash differs from " + p + ")");
