@@ -55,7 +55,8 @@ stage "collect: expert demos ($demos train / $val val / $test test per task)"
 [ -f "$out/expert.h5" ] || $B/pg-collect expert --demos "$demos" --val "$val" --test "$test" --seed 1 --threads "$threads" --out "$out/expert.h5"
 
 # Training runs in $threads parallel lanes of one torch thread each: at these model sizes two
-# one-thread trainings do ~1.8x the work of one two-thread training (docs/learning.md). A model is
+# one-thread trainings do ~1.8x the work of one two-thread training (build/benchmarks/learning_bench:
+# an LMP step took 123 ms on 1 thread, 112 ms on 2). A model is
 # reproducible from its seed and thread count, so the lane layout never changes a result.
 train_cmd() {  # method data steps seed dir: the command that trains (or resumes) one model
   local dir="$5"
@@ -77,7 +78,8 @@ run_queue() {  # runs the queued trainings, $threads at a time, with a progress 
       dir=${item%%|*}; cmd=${item#*|}
       mkdir -p "$(dirname "$dir")"
       echo "   start $(basename "$dir"): $cmd" >&2
-      ( $cmd > "$dir.log" 2>&1 && touch "$dir/done" ) &
+      # The lane forwards a TERM to its training, so stopping a lane never leaves pg-train running.
+      ( $cmd > "$dir.log" 2>&1 & c=$!; trap 'kill $c 2>/dev/null' TERM; wait $c && touch "$dir/done" ) &
       running+=("$!|$dir")
     done
     sleep 10
