@@ -37,6 +37,7 @@ struct Common {
   int64_t keyframe_every = 150;
   std::string obs = "state";  // "rgb": also obs/rgb, rendered before every action
   int size = 128;             // image height and width for --obs rgb
+  int lead = robot::kDefaultLeadSteps;  // expert / play: the commanded target runs this far ahead
 };
 
 // One Env (with a camera for --obs rgb) per worker thread, and its policy.
@@ -60,6 +61,7 @@ std::string ConfigJson(const std::string& kind, const Common& c, const std::vect
   s << "{\"command\": " << apps::JsonString("pg-collect " + kind) << ", \"scene\": "
     << apps::JsonString(std::filesystem::path(c.scene).filename().string())
     << ", \"seed\": " << c.seed << ", \"keyframe_every\": " << c.keyframe_every;
+  if (kind != "random") s << ", \"lead_steps\": " << c.lead;
   for (const auto& [k, v] : extra) s << ", " << apps::JsonString(k) << ": " << v;
   s << ", \"git\": " << apps::JsonString(apps::GitHash()) << "}";
   return s.str();
@@ -69,7 +71,7 @@ std::string ConfigJson(const std::string& kind, const Common& c, const std::vect
 int Expert(const Common& c, int demos, int val, int test, const std::string& only, int max_factor) {
   auto model = scene::LoadModel(c.scene);
   robot::Controller ctrl(model);
-  tasks::Experts experts(ctrl);
+  tasks::Experts experts(ctrl, c.lead);
   std::vector<tasks::Task> task_list;
   if (only.empty()) {
     task_list = tasks::AllTasks();
@@ -204,7 +206,9 @@ int Continuous(const std::string& kind, const Common& c, double minutes, double 
       [&] {
         Worker w;
         w.env = std::make_unique<rollout::Env>(model, MakeCamera(c, model));
-        if (kind == "play") w.policy = std::make_unique<rollout::PlayPolicy>(w.env->controller());
+        tasks::OperatorOptions oo;
+        oo.lead_steps = c.lead;
+        if (kind == "play") w.policy = std::make_unique<rollout::PlayPolicy>(w.env->controller(), oo);
         else w.policy = std::make_unique<rollout::RandomPolicy>();
         return w;
       },
@@ -292,6 +296,9 @@ int CollectMain(int argc, char** argv) {
         ->capture_default_str()->check(CLI::IsMember({"state", "rgb"}));
     sub->add_option("--size", c.size, "Image height and width for --obs rgb")->capture_default_str()
         ->check(apps::Int(1, 4096));
+    if (sub->get_name() != "random")
+      sub->add_option("--lead", c.lead, "Control steps the commanded target runs ahead of the scripted path (0 = on it)")
+          ->capture_default_str()->check(apps::Int(0, 60));
   };
   int demos = 100, val = 10, test = 10, max_factor = 3;
   std::string only;
@@ -303,7 +310,7 @@ int CollectMain(int argc, char** argv) {
   expert->add_option("--tasks", only, "Comma-separated task names (default: all 18)");
   expert->add_option("--max-attempts-factor", max_factor, "Give up on a task after this many attempts per needed demo")
       ->capture_default_str()->check(apps::Int(1, 100));
-  double minutes = 10, slot_minutes = 10, min_segment = 2;
+  double minutes = 10, slot_minutes = 2, min_segment = 2;
   auto* play = app.add_subcommand("play", "Continuous, unsegmented play by the scripted operator");
   common(play);
   play->add_option("--minutes", minutes, "Collection time in minutes")->capture_default_str()->check(apps::Num(0.01, 10000));

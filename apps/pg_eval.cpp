@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include <CLI/CLI.hpp>
@@ -48,6 +49,8 @@ struct Options {
   int video = 0, video_size = 128;
   int64_t job = -1;
   bool action_mode = false, plan_mean = false;  // learned policies: deterministic actions / plans
+  double sample_noise = -1;                      // >= 0: overrides the models' sample_noise
+  std::string only;  // comma-separated task names: evaluate only these (tuning); empty = all 18
   eval::EvalOptions eval;
 };
 
@@ -90,7 +93,8 @@ std::string ConfigJson(const Options& o, const std::vector<eval::ModelInfo>& ms)
                   JsonString(o.split) + ", \"seed\": " + std::to_string(o.eval.seed) + ", \"horizon\": " +
                   std::to_string(o.eval.horizon) + ", \"stop_on_success\": " + (o.eval.stop_on_success ? "true" : "false") +
                   ", \"action_mode\": " + (o.action_mode ? "true" : "false") + ", \"plan_mean\": " +
-                  (o.plan_mean ? "true" : "false") +
+                  (o.plan_mean ? "true" : "false") + ", \"sample_noise\": " +
+                  (o.sample_noise >= 0 ? Num(o.sample_noise) : std::string("null")) + ", \"only\": " + JsonString(o.only) +
                   ", \"levels\": [";
   for (size_t i = 0; i < o.eval.levels.size(); ++i) s += (i ? ", " : "") + Num(o.eval.levels[i]);
   s += "], \"models\": [";
@@ -215,7 +219,7 @@ int Videos(const Options& o, const std::shared_ptr<const scene::Model>& model, c
 
 #ifdef PG_WITH_LEARNING
 // A pg-train run directory: what it is (config.json) and its policies (learning::LoadPolicies).
-eval::LoadedModel LoadTrained(const std::string& dir, int threads, bool action_mode, bool plan_mean) {
+eval::LoadedModel LoadTrained(const std::string& dir, int threads, bool action_mode, bool plan_mean, double sample_noise) {
   const std::string path = dir + "/config.json";
   nlohmann::json j;
   try {
@@ -242,6 +246,7 @@ eval::LoadedModel LoadTrained(const std::string& dir, int threads, bool action_m
   learning::PolicyOptions po;
   po.threads = threads;
   po.action_mode = action_mode;
+  po.sample_noise = sample_noise;
   po.plan_mean = plan_mean;
   m.factory = std::shared_ptr<rollout::PolicyFactory>(learning::LoadPolicies(dir, po));
   return m;
@@ -266,6 +271,7 @@ int EvalMain(int argc, char** argv) {
                "per rollout) and config.json to --out. Results are identical for every --threads."};
 #endif
   app.add_option("--models", o.models, "Model directories (pg-train --out) or builtin:replay, builtin:random");
+  app.add_option("--only", o.only, "Comma-separated task names: evaluate only these (tuning; the published tables use all 18)");
   app.add_option("--tasks", o.tasks, "Expert set whose held-out demos are the task instances (pg-collect expert)");
   app.add_option("--split", o.split, "Split of the expert set: test (report) or val (tune)")->capture_default_str();
   app.add_option("--out", o.out, "Output directory")->required();
@@ -288,6 +294,8 @@ int EvalMain(int argc, char** argv) {
   app.add_option("--job", o.job, "Re-run one rollout (its job index in records.csv) and print its record");
   app.add_flag("--stop-on-success", o.eval.stop_on_success, "End a rollout at its first success (faster; success at "
                "the end is then not measured)");
+  app.add_option("--sample-noise", o.sample_noise, "Learned policies: scale of the logistic noise of a sampled action "
+                 "(0 = the drawn component's mean; default: the model's sample_noise)")->check(CLI::Range(0.0, 10.0));
   app.add_flag("--action-mode", o.action_mode, "Learned policies act with the mode of their action distribution "
                "instead of a sample");
   app.add_flag("--plan-mean", o.plan_mean, "Play-LMP uses the proposal's mean plan instead of a sample");
@@ -351,7 +359,7 @@ int EvalMain(int argc, char** argv) {
   robot::Controller ctrl(model);
 #ifdef PG_WITH_LEARNING
   // Batch-1 policy steps on every worker thread: one torch thread each (torch's count is global).
-  eval::RegisterTrainedModelLoader([&o](const std::string& dir, int) { return LoadTrained(dir, 1, o.action_mode, o.plan_mean); });
+  eval::RegisterTrainedModelLoader([&o](const std::string& dir, int) { return LoadTrained(dir, 1, o.action_mode, o.plan_mean, o.sample_noise); });
 #endif
   std::vector<eval::LoadedModel> ms;
   std::vector<eval::ModelInfo> infos;
@@ -360,6 +368,15 @@ int EvalMain(int argc, char** argv) {
     infos.push_back(ms.back().info);
   }
   std::vector<eval::TaskInstance> instances = eval::LoadInstances(o.tasks, o.split, ctrl);
+  if (!o.only.empty()) {
+    std::set<int> keep;
+    std::stringstream ss(o.only);
+    for (std::string name; std::getline(ss, name, ',');) keep.insert(static_cast<int>(tasks::FromName(name)));
+    std::vector<eval::TaskInstance> kept;
+    for (auto& inst : instances)
+      if (keep.count(static_cast<int>(inst.task))) kept.push_back(std::move(inst));
+    instances = std::move(kept);
+  }
   // Pixel models: goal images of the demos' final states.
   int image = 0;
   for (const auto& m : infos)

@@ -14,6 +14,13 @@
 #include "core/error.h"
 #include "learning/config.h"
 #include "learning/train.h"
+#include "eval/validate.h"
+#include "scene/model.h"
+
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
 
 namespace pg {
 namespace {
@@ -45,6 +52,20 @@ int TrainMain(int argc, char** argv) {
   app.add_option("--checkpoint-every", o.checkpoint_every, "Steps between checkpoints (0 = only at the end)")
       ->capture_default_str();
   app.add_option("--tasks", tasks, "bc: comma-separated task names (default: all 18)");
+  std::string val_data, val_split = "val";
+  int64_t val_every = 0, val_horizon = 300;
+  int val_per_task = 0;
+  app.add_option("--val-data", val_data,
+                 "Expert set for closed-loop validation during training (its --val-split instances, pg-eval's "
+                 "protocol); the best-validated weights become DIR/model.pt (last in DIR/last/)");
+  app.add_option("--val-split", val_split, "Split of --val-data (never test: tune on val)")->capture_default_str()
+      ->check(CLI::IsMember({"val", "train"}));
+  app.add_option("--val-every", val_every, "Steps between closed-loop validations (0 = only at the end)")
+      ->capture_default_str()->check(CLI::Range(int64_t{0}, int64_t{100000000}));
+  app.add_option("--val-per-task", val_per_task, "Instances per task (0 = all of the split)")->capture_default_str()
+      ->check(CLI::Range(0, 100000));
+  app.add_option("--val-horizon", val_horizon, "Rollout horizon of validation, control steps")->capture_default_str()
+      ->check(CLI::Range(int64_t{1}, int64_t{100000}));
   app.add_flag("--print-config", print_config, "Print the method's default config JSON and exit");
   app.add_flag("--paper", paper, "With --print-config: the paper-scale config instead");
   try {
@@ -65,6 +86,37 @@ int TrainMain(int argc, char** argv) {
   if (o.resume.empty()) {
     if (o.data.empty()) Fail("--data", "a dataset is required");
     if (o.out.empty()) Fail("--out", "a run directory is required");
+  }
+  // Closed-loop validation: the options of a resumed run come from its config.json.
+  if (!o.resume.empty() && val_data.empty()) {
+    std::ifstream in(o.resume + "/config.json");
+    try {
+      const auto j = nlohmann::json::parse(in);
+      if (j.contains("validation") && !j["validation"].is_null()) {
+        const auto& v = j["validation"];
+        val_data = v.at("data").get<std::string>();
+        val_split = v.at("split").get<std::string>();
+        val_every = v.at("every").get<int64_t>();
+        val_per_task = v.at("per_task").get<int>();
+        val_horizon = v.at("horizon").get<int64_t>();
+      }
+    } catch (const nlohmann::json::exception& e) {
+      Fail(o.resume + "/config.json", std::string("key 'validation': ") + e.what());
+    }
+  }
+  std::unique_ptr<eval::SplitValidator> validator;
+  if (!val_data.empty()) {
+    eval::EvalOptions eo;
+    eo.horizon = val_horizon;
+    eo.threads = o.threads;
+    eo.stop_on_success = true;
+    validator = std::make_unique<eval::SplitValidator>(val_data, val_split, scene::DefaultScenePath(), val_per_task, eo);
+    o.validate = [&](const rollout::PolicyFactory& f, const std::string& m, int task) { return validator->Success(f, m, task); };
+    o.validate_every = val_every > 0 ? val_every : o.steps;
+    o.validation_json = nlohmann::ordered_json{{"data", std::filesystem::absolute(val_data).string()},
+                                               {"split", val_split}, {"every", o.validate_every},
+                                               {"per_task", val_per_task}, {"horizon", val_horizon},
+                                               {"instances", validator->instances()}}.dump();
   }
   learning::Train(o);
   return 0;

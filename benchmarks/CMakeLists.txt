@@ -20,3 +20,7 @@ if(MUJOCO_INCLUDE_DIR AND MUJOCO_LIBRARY)
 else()
   message(STATUS "libmujoco-dev not found: benchmarks/mujoco_compare is not built")
 endif()
+
+# A trained policy's closed-loop rollout beside its demonstration, step by step (diagnostic).
+add_executable(policy_trace policy_trace.cpp)
+target_link_libraries(policy_trace PRIVATE pg_learning pg_eval)

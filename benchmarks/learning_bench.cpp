@@ -31,11 +31,15 @@ double Median(std::vector<double> v) {
 NetSpec Spec(Method m) {
   NetSpec s;
   s.config = DefaultConfig(m);
-  s.norm.mean.assign(kStateDim, 0.0f);
-  s.norm.std.assign(kStateDim, 1.0f);
+  const int F = FeatureDim(s.config.common());
+  s.norm.mean.assign(F, 0.0f);
+  s.norm.std.assign(F, 1.0f);
+  s.range = ComputeActionRange({}, s.config.common());
   return s;
 }
 
+// One update of the default config (MLP policy: policy_frames steps per window, recognition over
+// recog_frames frames) with random inputs of the batch's shapes.
 double CppStep(Method m, int steps, int kappa) {
   const NetSpec spec = Spec(m);
   const CommonConfig& c = spec.config.common();
@@ -44,9 +48,13 @@ double CppStep(Method m, int steps, int kappa) {
   net->Init(rng);
   Adam opt(net, c);
   Batch b;
-  const int B = c.batch;
-  b.states = torch::randn({B, kappa, kStateDim});
-  b.actions = torch::rand({B, kappa, kActionDim}) * 2 - 1;
+  const int B = c.batch, F = FeatureDim(c);
+  const int P = c.policy_frames > 0 ? c.policy_frames : kappa - 1;
+  b.states = torch::randn({B, P, F});
+  b.actions = torch::rand({B, P, kActionDim}) * 2 - 1;
+  b.start = torch::randn({B, 1, F});
+  b.goal = torch::randn({B, 1, F});
+  if (m == Method::kLmp) b.recog = torch::randn({B, static_cast<int>(RecogOffsets(spec, kappa).size()), F});
   const torch::Tensor eps = torch::randn({B, m == Method::kLmp ? spec.config.lmp.z_dim : 1});
   std::vector<double> t;
   for (int i = 0; i < steps + 3; ++i) {
@@ -119,14 +127,18 @@ int main(int argc, char** argv) {
   torch::set_num_threads(threads);
   const std::string script = PG_SOURCE_DIR "/benchmarks/pg_models.py";
   const int kappa = 48;
-  std::printf("training step, state obs, default size, batch 64, kappa %d, %d threads, median of %d steps\n", kappa,
-              threads, steps);
-  for (Method m : {Method::kLmp, Method::kGcbc}) {
+  std::printf("training update, state obs, default config (batch %d, MLP policy, %d policy step(s) per window), "
+              "%d threads, median of %d updates\n", DefaultConfig(Method::kLmp).common().batch,
+              DefaultConfig(Method::kLmp).common().policy_frames, threads, steps);
+  for (Method m : {Method::kLmp, Method::kGcbc, Method::kBc}) {
     const double cpp = CppStep(m, steps, kappa);
-    const double py = PythonStep(m, steps, threads, kappa, script);
-    std::printf("%-5s C++ %8.2f ms   Python %8.2f ms   C++/Python %.2f\n", MethodName(m), cpp, py, cpp / py);
+    std::printf("%-5s C++ %8.2f ms per update\n", MethodName(m), cpp);
     std::fflush(stdout);
   }
+  // The same network in Python (benchmarks/pg_models.py) on its whole-window layout, as a check
+  // that the kernels are the same: Python times every step of a kappa window (more work).
+  const double py = PythonStep(Method::kGcbc, steps, threads, kappa, script);
+  std::printf("gcbc  Python whole-window (%d steps x batch) %8.2f ms per update\n", kappa, py);
   torch::set_num_threads(1);
   PolicyStep(2000);
   return 0;

@@ -19,6 +19,26 @@ import torch.nn.functional as F
 STATE_DIM, ACTION_DIM, PROPRIO_DIM, NUM_TASKS = 22, 8, 8, 18
 
 
+def feature_dims(c):
+    """(feature size, proprioceptive feature size) of learning/data.h Featurize."""
+    return (28, 11) if c.get("rot_features", 0) else (STATE_DIM, PROPRIO_DIM)
+
+
+def featurize(state, c):
+    """learning/data.h Featurize on [..., 22] raw states: Euler angles as rotation-matrix columns."""
+    if not c.get("rot_features", 0):
+        return state
+
+    def cols(r, p, y):
+        cr, sr, cp, sp, cy, sy = r.cos(), r.sin(), p.cos(), p.sin(), y.cos(), y.sin()
+        return torch.stack([cy * cp, sy * cp, -sp, cy * sp * sr - sy * cr, sy * sp * sr + cy * cr, cp * sr], -1)
+
+    s = state.double()
+    out = torch.cat([s[..., 0:3], cols(s[..., 3], s[..., 4], s[..., 5]), s[..., 6:11],
+                     cols(s[..., 11], s[..., 12], s[..., 13]), s[..., 14:22]], -1)
+    return out.float()
+
+
 class PgNet(nn.Module):
     def __init__(self, method, obs, c, img_hw=(0, 0)):
         super().__init__()
@@ -29,22 +49,32 @@ class PgNet(nn.Module):
             self.conv3 = nn.Conv2d(64, 64, 3, stride=1)
             self.vis_fc1 = nn.Linear(128, 256)
             self.vis_fc2 = nn.Linear(256, c["image_embed"])
-        fd = STATE_DIM if obs == "state" else c["image_embed"] + PROPRIO_DIM
-        gd = 0 if method in ("bc", "mtbc") else (STATE_DIM if obs == "state" else c["image_embed"])
+        F_DIM, self.proprio = feature_dims(c)
+        fd = F_DIM if obs == "state" else c["image_embed"] + self.proprio
+        gd = 0 if method in ("bc", "mtbc") else (F_DIM if obs == "state" else c["image_embed"])
         pin = fd + gd + (c["z_dim"] if method == "lmp" else 0) + (NUM_TASKS if method == "mtbc" else 0)
         if method == "lmp":
-            self.recog_rnn = nn.GRU(fd, c["encoder_hidden"], batch_first=True, bidirectional=True)
-            self.recog_out = nn.Linear(2 * c["encoder_hidden"], 2 * c["z_dim"])
+            H = c["encoder_hidden"]
+            if c.get("encoder_mlp", 0):
+                self.recog_mlp = nn.ModuleList([nn.Linear(fd * c["recog_frames"], H), nn.Linear(H, H)])
+                self.recog_out = nn.Linear(H, 2 * c["z_dim"])
+            else:
+                self.recog_rnn = nn.GRU(fd, H, batch_first=True, bidirectional=True)
+                self.recog_out = nn.Linear(2 * H, 2 * c["z_dim"])
             layers, n = [], fd + gd
             for _ in range(c["prior_layers"]):
                 layers.append(nn.Linear(n, c["prior_hidden"]))
                 n = c["prior_hidden"]
             layers.append(nn.Linear(n, 2 * c["z_dim"]))
             self.prior = nn.ModuleList(layers)
-        self.policy_rnn = nn.GRU(pin, c["policy_hidden"], num_layers=c["policy_layers"], batch_first=True)
+        if c.get("policy_mlp", 0):
+            dims = [pin] + [c["policy_hidden"]] * c["policy_layers"]
+            self.policy_mlp = nn.ModuleList([nn.Linear(a, b) for a, b in zip(dims[:-1], dims[1:])])
+        else:
+            self.policy_rnn = nn.GRU(pin, c["policy_hidden"], num_layers=c["policy_layers"], batch_first=True)
         self.policy_out = nn.Linear(c["policy_hidden"], ACTION_DIM * 3 * c["mixtures"])
-        self.register_buffer("norm_mean", torch.zeros(STATE_DIM))
-        self.register_buffer("norm_std", torch.ones(STATE_DIM))
+        self.register_buffer("norm_mean", torch.zeros(F_DIM))
+        self.register_buffer("norm_std", torch.ones(F_DIM))
 
     def features(self, states, images=None):
         z = (states - self.norm_mean) / self.norm_std
@@ -59,13 +89,18 @@ class PgNet(nn.Module):
         xs = torch.linspace(-1, 1, w).view(1, 1, 1, w)
         kp = torch.cat([(att * xs).sum((2, 3)), (att * ys).sum((2, 3))], 1)
         e = self.vis_fc2(F.relu(self.vis_fc1(kp))).reshape(B, T, -1)
-        return torch.cat([e, z[..., :PROPRIO_DIM]], -1)
+        return torch.cat([e, z[..., : self.proprio]], -1)
 
     def goal(self, feat_last):
         return feat_last if self.obs == "state" else feat_last[..., : self.c["image_embed"]]
 
     def recognize(self, feats):
         H = self.c["encoder_hidden"]
+        if hasattr(self, "recog_mlp"):
+            x = feats.reshape(feats.shape[0], -1)
+            for layer in self.recog_mlp:
+                x = F.relu(layer(x))
+            return self.recog_out(x).chunk(2, -1)
         out, _ = self.recog_rnn(feats)
         h = torch.cat([out[:, -1, :H], out[:, 0, H:]], -1)
         return self.recog_out(h).chunk(2, -1)
@@ -89,13 +124,20 @@ class PgNet(nn.Module):
         return torch.cat(parts, -1)
 
     def policy(self, inp, h=None):
-        out, h = self.policy_rnn(inp, h)
+        if hasattr(self, "policy_mlp"):
+            out = inp
+            for layer in self.policy_mlp:
+                out = F.relu(layer(out))
+        else:
+            out, h = self.policy_rnn(inp, h)
         o = self.policy_out(out)
         o = o.view(*o.shape[:-1], ACTION_DIM, 3 * self.c["mixtures"])
         logits, means, log_scales = o.chunk(3, -1)
         return (logits, means, log_scales), h
 
     def loss(self, states, actions, eps=None, task=None, images=None):
+        """Whole-window loss (every step, recognition over every frame): the recurrent layout's;
+        the benchmark times it on feature-sized inputs."""
         c = self.c
         T = states.shape[1]
         feats = self.features(states, images)
@@ -161,8 +203,8 @@ def check(run_dir, io_path):
     io = torch.load(io_path)
     c = spec["config"]
     with torch.no_grad():
-        f = net.features(io["state"].view(1, 1, -1))
-        goal = net.goal(net.features(io["goal"].view(1, 1, -1))[:, 0])
+        f = net.features(featurize(io["state"].view(1, 1, -1), c))
+        goal = net.goal(net.features(featurize(io["goal"].view(1, 1, -1), c))[:, 0])
         mu, _ = net.propose(f[:, 0], goal)
         m, _ = net.policy(net.policy_input(f, goal, mu))
         probs = bin_probs(m, c["bins"], c["log_scale_min"]).reshape(ACTION_DIM, c["bins"])
@@ -184,7 +226,7 @@ def bench(method, config_json, steps, threads, batch, kappa):
         c.setdefault("beta", 0.0)
     net = PgNet(method, "state", c)
     opt = torch.optim.Adam(net.parameters(), lr=c["lr"], betas=(c["adam_beta1"], c["adam_beta2"]), eps=c["adam_eps"])
-    states = torch.randn(batch, kappa, STATE_DIM)
+    states = torch.randn(batch, kappa, feature_dims(c)[0])
     actions = torch.rand(batch, kappa, ACTION_DIM) * 2 - 1
     eps = torch.randn(batch, c.get("z_dim", 1))
     times = []

@@ -67,14 +67,25 @@ void CommonFields(CommonConfig& c, std::vector<Field>& f) {
   D("adam_beta2", c.adam_beta2, 0.0, 0.999999);
   D("adam_eps", c.adam_eps, 1e-12, 1.0);
   D("grad_clip", c.grad_clip, 0.0, 1e6);
+  I("policy_frames", c.policy_frames, 0, 1000);
+  I("cosine", c.cosine, 0, 1);
+  D("lr_final", c.lr_final, 0.0, 1.0);
+  I("policy_mlp", c.policy_mlp, 0, 1);
   I("policy_hidden", c.policy_hidden, 1, 8192);
   I("policy_layers", c.policy_layers, 1, 8);
   I("mixtures", c.mixtures, 1, 64);
   I("bins", c.bins, 2, 65536);
   D("log_scale_min", c.log_scale_min, -20.0, 0.0);
+  I("rot_features", c.rot_features, 0, 1);
+  D("std_floor", c.std_floor, 0.0, 10.0);
+  D("state_noise", c.state_noise, 0.0, 10.0);
+  I("data_range", c.data_range, 0, 1);
+  I("label_lead", c.label_lead, 0, 300);
   I("image_embed", c.image_embed, 1, 4096);
   D("relative_pos", c.relative_pos, 0.0, 1.0);
   D("relative_rot", c.relative_rot, 0.0, 3.2);
+  D("max_target_m", c.max_target_m, 0.0, 10.0);
+  D("sample_noise", c.sample_noise, 0.0, 10.0);
   I("replan_every", c.replan_every, 1, 100000);
   I("log_every", c.log_every, 1, 1000000);
   I("val_every", c.val_every, 0, 1000000);
@@ -87,6 +98,8 @@ std::vector<Field> Fields(AnyConfig& c) {
   if (c.method == Method::kLmp) {
     auto& l = c.lmp;
     f.push_back({"z_dim", &l.z_dim, nullptr, 1, 4096});
+    f.push_back({"encoder_mlp", &l.encoder_mlp, nullptr, 0, 1});
+    f.push_back({"recog_frames", &l.recog_frames, nullptr, 0, 1000});
     f.push_back({"encoder_hidden", &l.encoder_hidden, nullptr, 1, 8192});
     f.push_back({"prior_hidden", &l.prior_hidden, nullptr, 1, 8192});
     f.push_back({"prior_layers", &l.prior_layers, nullptr, 1, 8});
@@ -114,6 +127,10 @@ AnyConfig DefaultConfig(Method m) {
     // BC and Multitask BC keep [32, 64].
     c.common().kappa_low = 64;
     c.common().kappa_high = 160;
+  } else {
+    // No goal: a window of 2 is a uniformly drawn step (and the one after it).
+    c.common().kappa_low = 2;
+    c.common().kappa_high = 2;
   }
   return c;
 }
@@ -123,10 +140,16 @@ AnyConfig PaperConfig(Method m) {
   auto& k = c.common();
   k.policy_hidden = 2048;
   k.policy_layers = 2;
+  k.policy_mlp = 0;
+  k.policy_frames = 0;
   k.batch = 32;
   k.lr = 1e-4;
+  k.cosine = 0;
+  if (!UsesPlay(m)) k.kappa_low = 32, k.kappa_high = 64;
   if (m == Method::kLmp) {
     c.lmp.encoder_hidden = 2048;
+    c.lmp.encoder_mlp = 0;
+    c.lmp.recog_frames = 0;
     c.lmp.prior_hidden = 2048;
     c.lmp.prior_layers = 4;
     c.lmp.z_dim = 256;
@@ -147,6 +170,18 @@ void ValidateConfig(const AnyConfig& config, const std::string& where) {
     Fail(where, "key 'kappa_high': " + std::to_string(k.kappa_high) + " is below kappa_low " +
                     std::to_string(k.kappa_low));
   if (c.method == Method::kLmp && c.lmp.beta >= 1.0) Fail(where, "key 'beta': must be < 1");
+  if (!k.policy_mlp && k.policy_frames != 0)
+    Fail(where, "key 'policy_frames': a recurrent policy (policy_mlp 0) trains on whole windows: set it to 0");
+  if (k.policy_frames > k.kappa_low - 1)
+    Fail(where, "key 'policy_frames': " + std::to_string(k.policy_frames) + " is more than the kappa_low - 1 = " +
+                    std::to_string(k.kappa_low - 1) + " steps a window has before its goal");
+  if (c.method == Method::kLmp) {
+    if (c.lmp.encoder_mlp && c.lmp.recog_frames < 2)
+      Fail(where, "key 'recog_frames': the MLP encoder (encoder_mlp 1) needs at least 2 frames");
+    if (c.lmp.recog_frames > k.kappa_low)
+      Fail(where, "key 'recog_frames': " + std::to_string(c.lmp.recog_frames) + " is more than kappa_low " +
+                      std::to_string(k.kappa_low));
+  }
 }
 
 AnyConfig ParseConfig(Method m, const std::string& text, const std::string& where) {

@@ -29,16 +29,46 @@ struct CommonConfig {
   int kappa_low = 32;
   int kappa_high = 64;
   // Optimisation (Adam).
-  int batch = 64;
+  int batch = 512;
   double lr = 1e-3;
   double adam_beta1 = 0.9, adam_beta2 = 0.999, adam_eps = 1e-8;
   double grad_clip = 1.0;  // global gradient norm; 0 = off
-  // Policy: a GRU of policy_layers x policy_hidden -> mixture of discretized logistics.
-  int policy_hidden = 128;
-  int policy_layers = 2;
+  // Samples: each window trains the policy on policy_frames steps drawn at random inside it (the
+  // goal is the window's last step); 0 = on every step of the window (what a recurrent policy
+  // needs). Many cheap independent samples per update beat long correlated windows on 2 cores.
+  int policy_frames = 1;
+  // Learning rate: cosine decay from lr to lr_final over the run's steps when cosine = 1.
+  int cosine = 1;
+  double lr_final = 1e-5;
+  // Policy: policy_mlp = 1: an MLP of policy_layers x policy_hidden on [state, goal, z, task],
+  // no recurrence; 0: a GRU of policy_layers x policy_hidden (needs policy_frames = 0). Either
+  // ends in a mixture of discretized logistics per action dimension.
+  int policy_mlp = 1;
+  int policy_hidden = 256;
+  int policy_layers = 3;
   int mixtures = 10;
   int bins = 256;
   double log_scale_min = -7.0;
+  // State features: rot_features = 1 gives orientations (gripper, block) as the first two columns
+  // of their rotation matrices (continuous everywhere; Euler angles jump at the upright block's
+  // gimbal lock and at the yaw seam); 0 = the 22-d state as stored (Euler). A feature's standard
+  // deviation is floored at std_floor (a near-constant column cannot blow up to z = 20).
+  int rot_features = 1;
+  double std_floor = 0.01;
+  // Input noise: the policy's state input (not its goal, not the label) gets Gaussian noise of
+  // state_noise standard deviations on the continuous features (poses, fingers, door, drawer; not
+  // buttons and lamps) during training. Labels stay the recorded absolute targets, so a perturbed
+  // state learns to steer back to the demonstrated path instead of extrapolating (state models).
+  double state_noise = 0.1;
+  // Action labels: with label_lead = H > 0 the pose part (6) of the label of step t is the
+  // end-effector pose observed at step t + H (the episode's last pose near its end), the fingers
+  // as recorded. The recorded targets trail the pose by a fraction of a bin (the servo's lag), so
+  // they carry no direction of motion; the pose H steps later leads it by centimetres, and
+  // commanding it replays the demos (docs/learning.md). 0 = the recorded actions.
+  int label_lead = 5;
+  // Bins: with data_range = 1 the absolute action dimensions are binned over the range the
+  // training actions use (plus a 10% margin, inside robot::Bounds()), not the whole workspace.
+  int data_range = 1;
   // Pixels (--obs rgb): conv encoder -> image embedding (the goal), proprioception concatenated.
   int image_embed = 64;
   // Action frame. With relative_pos / relative_rot > 0 the end-effector position (3) / orientation
@@ -48,6 +78,15 @@ struct CommonConfig {
   // validation split relative targets did worse in closed loop (docs/learning.md).
   double relative_pos = 0.0;
   double relative_rot = 0.0;
+  // Inference: a position target further than max_target_m from the observed end effector is
+  // pulled in to that distance along the same direction (0 = never). The arm's IK is local: a
+  // target half a metre away (a far tail sample of the mixture) can leave it in a local minimum,
+  // stuck; the demonstrations' targets stay within ~0.1 m (p99.9 95 mm).
+  double max_target_m = 0.1;
+  // Inference: actions are drawn from the mixture with the drawn component's logistic noise
+  // scaled by sample_noise (1 = a true sample, 0 = the component's mean: the mixture still
+  // chooses among its modes, without the logistic's heavy tails).
+  double sample_noise = 1.0;
   // Inference: the recurrent state (and LMP's plan) is renewed every replan_every steps.
   int replan_every = 32;
   // Bookkeeping.
@@ -58,7 +97,12 @@ struct CommonConfig {
 
 struct LmpConfig : CommonConfig {
   int z_dim = 32;
-  int encoder_hidden = 128;  // bidirectional GRU, per direction
+  // Plan recognition: encoder_mlp = 1: an MLP (2 x encoder_hidden) over recog_frames steps evenly
+  // spaced over the window (first and last included); 0: a bidirectional GRU (encoder_hidden per
+  // direction) over recog_frames such steps, or over every step when recog_frames = 0.
+  int encoder_mlp = 1;
+  int recog_frames = 8;
+  int encoder_hidden = 256;
   int prior_hidden = 256;
   int prior_layers = 2;
   double beta = 0.01;        // KL weight (< 1; see docs/learning.md)

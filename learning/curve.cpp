@@ -25,7 +25,7 @@ std::vector<CurvePoint> ReadMetricsCsv(const std::string& text) {
     while (std::getline(ls, x, ',')) f.push_back(x);
     if (f.size() < 5) continue;
     auto num = [](const std::string& s) { return s.empty() ? NAN : std::strtod(s.c_str(), nullptr); };
-    pts.push_back({num(f[0]), num(f[1]), num(f[2]), num(f[3]), num(f[4])});
+    pts.push_back({num(f[0]), num(f[1]), num(f[2]), num(f[3]), num(f[4]), f.size() > 7 ? num(f[7]) : NAN});
   }
   return pts;
 }
@@ -82,6 +82,27 @@ void DrawCurve(const std::vector<CurvePoint>& pts, const std::string& title, con
     cv::line(img, {W - R - 190, T + 18 + 20 * li}, {W - R - 160, T + 18 + 20 * li}, s.col, 2);
     cv::putText(img, s.name, {W - R - 150, T + 23 + 20 * li}, font, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
     ++li;
+  }
+  // Closed-loop validation success on the right axis (0-100%).
+  bool any = false;
+  cv::Point prev(-1, -1);
+  const cv::Scalar mag(200, 0, 200);
+  for (const auto& p : pts) {
+    if (!std::isfinite(p.success)) continue;
+    any = true;
+    cv::Point q(X(p.step), H - B - static_cast<int>((H - T - B) * p.success));
+    if (prev.x >= 0) cv::line(img, prev, q, mag, 2, cv::LINE_AA);
+    cv::circle(img, q, 4, mag, cv::FILLED, cv::LINE_AA);
+    prev = q;
+  }
+  if (any) {
+    for (int i = 0; i <= 4; ++i) {
+      std::snprintf(buf, sizeof buf, "%d%%", 25 * i);
+      cv::putText(img, buf, {W - R - 38, H - B - (H - T - B) * i / 4 - 3}, font, 0.4, mag, 1, cv::LINE_AA);
+    }
+    cv::line(img, {W - R - 190, T + 18 + 20 * li}, {W - R - 160, T + 18 + 20 * li}, mag, 2);
+    cv::putText(img, "val success (right)", {W - R - 150, T + 23 + 20 * li}, font, 0.45, cv::Scalar(0, 0, 0), 1,
+                cv::LINE_AA);
   }
   std::vector<uchar> enc;
   if (!cv::imencode(".png", img, enc)) Fail(png, "PNG encoding failed");

@@ -120,29 +120,94 @@ TrainData LoadTrainData(const std::string& path, Method method, ObsKind obs, int
   return td;
 }
 
-Normalizer ComputeNormalizer(const std::vector<EpisodeData>& eps) {
-  std::vector<double> sum(kStateDim, 0.0), sq(kStateDim, 0.0);
+int FeatureDim(const CommonConfig& c) { return c.rot_features ? 28 : kStateDim; }
+int ProprioDim(const CommonConfig& c) { return c.rot_features ? 11 : kProprioDim; }
+
+namespace {
+// Columns 0 and 1 of Rz(yaw) Ry(pitch) Rx(roll).
+void RotColumns(double r, double p, double y, float* out) {
+  const double cr = std::cos(r), sr = std::sin(r), cp = std::cos(p), sp = std::sin(p), cy = std::cos(y),
+               sy = std::sin(y);
+  const double col[6] = {cy * cp, sy * cp, -sp, cy * sp * sr - sy * cr, sy * sp * sr + cy * cr, cp * sr};
+  for (int i = 0; i < 6; ++i) out[i] = static_cast<float>(col[i]);
+}
+}  // namespace
+
+void Featurize(const float* s, const CommonConfig& c, float* out) {
+  if (!c.rot_features) {
+    std::copy(s, s + kStateDim, out);
+    return;
+  }
+  std::copy(s, s + 3, out);          // ee position
+  RotColumns(s[3], s[4], s[5], out + 3);
+  std::copy(s + 6, s + 11, out + 9);  // fingers, block position
+  RotColumns(s[11], s[12], s[13], out + 14);
+  std::copy(s + 14, s + kStateDim, out + 20);  // door, drawer, buttons, lamps
+}
+
+Normalizer ComputeNormalizer(const std::vector<EpisodeData>& eps, const CommonConfig& c) {
+  const int F = FeatureDim(c);
+  std::vector<double> sum(F, 0.0), sq(F, 0.0);
+  std::vector<float> f(F);
   int64_t n = 0;
   for (const auto& e : eps) {
-    for (int64_t t = 0; t < e.n; ++t)
-      for (int k = 0; k < kStateDim; ++k) sum[k] += e.state[t * kStateDim + k];
+    for (int64_t t = 0; t < e.n; ++t) {
+      Featurize(&e.state[t * kStateDim], c, f.data());
+      for (int k = 0; k < F; ++k) sum[k] += f[k];
+    }
     n += e.n;
   }
   Normalizer z;
-  z.mean.resize(kStateDim);
-  z.std.resize(kStateDim);
-  for (int k = 0; k < kStateDim; ++k) z.mean[k] = static_cast<float>(sum[k] / std::max<int64_t>(n, 1));
+  z.mean.resize(F);
+  z.std.resize(F);
+  for (int k = 0; k < F; ++k) z.mean[k] = static_cast<float>(sum[k] / std::max<int64_t>(n, 1));
   for (const auto& e : eps)
-    for (int64_t t = 0; t < e.n; ++t)
-      for (int k = 0; k < kStateDim; ++k) {
-        const double d = e.state[t * kStateDim + k] - z.mean[k];
+    for (int64_t t = 0; t < e.n; ++t) {
+      Featurize(&e.state[t * kStateDim], c, f.data());
+      for (int k = 0; k < F; ++k) {
+        const double d = f[k] - z.mean[k];
         sq[k] += d * d;
       }
-  for (int k = 0; k < kStateDim; ++k) {
+    }
+  for (int k = 0; k < F; ++k) {
     const double s = std::sqrt(sq[k] / std::max<int64_t>(n, 1));
-    z.std[k] = s < 1e-6 ? 1.0f : static_cast<float>(s);
+    z.std[k] = s < 1e-6 ? 1.0f : static_cast<float>(std::max(s, c.std_floor));
   }
   return z;
+}
+
+void RelabelLead(std::vector<EpisodeData>* eps, int lead) {
+  if (lead <= 0) return;
+  for (auto& e : *eps)
+    for (int64_t t = 0; t < e.n; ++t) {
+      const int64_t u = std::min(e.n - 1, t + lead);
+      for (int k = 0; k < 6; ++k) e.actions[t * kActionDim + k] = e.state[u * kStateDim + k];
+    }
+}
+
+ActionRange ComputeActionRange(const std::vector<EpisodeData>& eps, const CommonConfig& c) {
+  const auto& b = robot::Bounds();
+  ActionRange r;
+  r.lo.assign(b.lo.begin(), b.lo.end());
+  r.hi.assign(b.hi.begin(), b.hi.end());
+  if (!c.data_range) return r;
+  std::vector<double> lo(kActionDim, INFINITY), hi(kActionDim, -INFINITY);
+  for (const auto& e : eps)
+    for (int64_t t = 0; t < e.n; ++t)
+      for (int k = 0; k < kActionDim; ++k) {
+        const double v = e.actions[t * kActionDim + k];
+        lo[k] = std::min(lo[k], v);
+        hi[k] = std::max(hi[k], v);
+      }
+  for (int k = 0; k < kActionDim; ++k) {
+    if (!(lo[k] <= hi[k])) continue;  // no data: keep the bounds
+    const double min_margin = k < 3 ? 0.01 : k < 6 ? 0.05 : 0.002;
+    const double m = std::max(0.1 * (hi[k] - lo[k]), min_margin);
+    r.lo[k] = std::max(b.lo[k], lo[k] - m);
+    r.hi[k] = std::min(b.hi[k], hi[k] + m);
+    if (!(r.hi[k] > r.lo[k])) r.lo[k] = b.lo[k], r.hi[k] = b.hi[k];
+  }
+  return r;
 }
 
 WindowSampler::WindowSampler(const std::vector<int64_t>& lengths, int lo, int hi)

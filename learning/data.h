@@ -50,12 +50,34 @@ TrainData LoadTrainData(const std::string& path, Method method, ObsKind obs, int
 // Hash of a file's bytes (the dataset hash in config.json).
 uint64_t FileHash(const std::string& path);
 
-// Per-column mean and standard deviation of the 22-d state over the given episodes; a standard
-// deviation below 1e-6 (a constant column, e.g. a lamp never lit) is replaced by 1.
+// The learner's features of one 22-d state (rollout::StateVector layout). With c.rot_features = 0
+// they are the state itself; with 1 (28 values): ee position (3), ee rotation matrix columns 0 and 1
+// (6), fingers (2), block position (3), block rotation columns 0 and 1 (6), door, drawer, 3 buttons
+// (5), 3 lamps (3) - the rotation from the Euler angles as R = Rz(yaw) Ry(pitch) Rx(roll).
+int FeatureDim(const CommonConfig& c);
+// Features of the proprioceptive part (the rgb models' extra input): the first ProprioDim values.
+int ProprioDim(const CommonConfig& c);
+void Featurize(const float* state, const CommonConfig& c, float* out);
+
+// Per-feature mean and standard deviation over the given episodes' states; a standard deviation
+// below 1e-6 (a constant column, e.g. a lamp never lit) is replaced by 1, any other is floored at
+// c.std_floor.
 struct Normalizer {
   std::vector<float> mean, std;
 };
-Normalizer ComputeNormalizer(const std::vector<EpisodeData>& eps);
+Normalizer ComputeNormalizer(const std::vector<EpisodeData>& eps, const CommonConfig& c);
+
+// Relabels the pose part of every action with the end-effector pose `lead` steps later (see
+// CommonConfig::label_lead); lead = 0 leaves the episodes as they are.
+void RelabelLead(std::vector<EpisodeData>* eps, int lead);
+
+// The range the MODL bins cover per action dimension: robot::Bounds(), or with c.data_range the
+// training actions' range widened by 10% of its span on each side (at least 1 cm / 0.05 rad /
+// 2 mm for fingers) and kept inside the bounds.
+struct ActionRange {
+  std::vector<double> lo, hi;  // kActionDim each
+};
+ActionRange ComputeActionRange(const std::vector<EpisodeData>& eps, const CommonConfig& c);
 
 struct Window {
   int episode = 0;

@@ -11,9 +11,9 @@ namespace {
 void Embed(Net& net, const std::vector<EpisodeData>& eps, const std::vector<Window>& ws, const std::string& label_or_task,
            LatentPoints* out) {
   for (const Window& w : ws) {
-    const Batch b = MakeBatch(eps, {w}, false, net->spec().config.common());
+    const Batch b = MakeBatch(eps, {w}, {{0}}, RecogOffsets(net->spec(), w.length), false, net->spec());
     torch::Tensor mu, logvar;
-    net->Recognize(net->Features(b.states, b.images), &mu, &logvar);
+    net->Recognize(net->Features(b.recog, b.recog_images), &mu, &logvar);
     mu = mu.to(torch::kDouble).contiguous();
     out->dim = static_cast<int>(mu.size(1));
     const double* p = mu.data_ptr<double>();

@@ -61,7 +61,7 @@ void LoadInto(Net& net, const std::vector<std::pair<std::string, torch::Tensor>>
 
 std::string SpecJson(const NetSpec& s, int task, const std::string& model_hash) {
   nlohmann::ordered_json j;
-  j["format"] = "pg-learning-model-1";
+  j["format"] = "pg-learning-model-2";
   j["method"] = MethodName(s.method());
   j["obs"] = ObsName(s.obs);
   j["img_h"] = s.img_h;
@@ -69,8 +69,9 @@ std::string SpecJson(const NetSpec& s, int task, const std::string& model_hash) 
   j["task"] = task >= 0 ? nlohmann::ordered_json(TaskNames()[task]) : nlohmann::ordered_json(nullptr);
   j["state_dim"] = kStateDim;
   j["action_dim"] = kActionDim;
-  j["action_lo"] = std::vector<double>(robot::Bounds().lo.begin(), robot::Bounds().lo.end());
-  j["action_hi"] = std::vector<double>(robot::Bounds().hi.begin(), robot::Bounds().hi.end());
+  j["feature_dim"] = FeatureDim(s.config.common());
+  j["action_lo"] = s.range.lo;
+  j["action_hi"] = s.range.hi;
   j["norm_mean"] = s.norm.mean;
   j["norm_std"] = s.norm.std;
   j["config"] = nlohmann::ordered_json::parse(ConfigJson(s.config));
@@ -82,18 +83,29 @@ NetSpec SpecFromJson(const std::string& text, const std::string& where, int* tas
   NetSpec s;
   try {
     const auto j = nlohmann::json::parse(text);
-    if (j.value("format", "") != "pg-learning-model-1") Fail(where, "key 'format': not a pg-learning-model-1 file");
+    if (j.value("format", "") != "pg-learning-model-2") Fail(where, "key 'format': not a pg-learning-model-2 file (models of older versions must be retrained)");
     const Method m = MethodFromName(j.at("method").get<std::string>(), where + ": key 'method'");
     s.obs = ObsFromName(j.at("obs").get<std::string>(), where + ": key 'obs'");
     s.img_h = j.at("img_h").get<int>();
     s.img_w = j.at("img_w").get<int>();
+    s.config = ParseConfig(m, j.at("config").dump(), where + ": config");
+    const size_t F = static_cast<size_t>(FeatureDim(s.config.common()));
     s.norm.mean = j.at("norm_mean").get<std::vector<float>>();
     s.norm.std = j.at("norm_std").get<std::vector<float>>();
-    if (s.norm.mean.size() != kStateDim || s.norm.std.size() != kStateDim)
-      Fail(where, "key 'norm_mean'/'norm_std': expected " + std::to_string(kStateDim) + " values");
+    if (s.norm.mean.size() != F || s.norm.std.size() != F)
+      Fail(where, "key 'norm_mean'/'norm_std': expected " + std::to_string(F) + " values");
     for (float v : s.norm.std)
       if (!(v > 0) || !std::isfinite(v)) Fail(where, "key 'norm_std': values must be finite and > 0");
-    s.config = ParseConfig(m, j.at("config").dump(), where + ": config");
+    for (float v : s.norm.mean)
+      if (!std::isfinite(v)) Fail(where, "key 'norm_mean': values must be finite");
+    s.range.lo = j.at("action_lo").get<std::vector<double>>();
+    s.range.hi = j.at("action_hi").get<std::vector<double>>();
+    if (s.range.lo.size() != kActionDim || s.range.hi.size() != kActionDim)
+      Fail(where, "key 'action_lo'/'action_hi': expected " + std::to_string(kActionDim) + " values");
+    const auto& b = robot::Bounds();
+    for (int k = 0; k < kActionDim; ++k)
+      if (!(s.range.lo[k] >= b.lo[k] && s.range.hi[k] <= b.hi[k] && s.range.hi[k] > s.range.lo[k]))
+        Fail(where, "key 'action_lo'/'action_hi': element " + std::to_string(k) + " is not an interval inside the action bounds");
     const int t = j.at("task").is_null() ? -1 : TaskIndex(j.at("task").get<std::string>());
     if (!j.at("task").is_null() && t < 0) Fail(where, "key 'task': unknown task");
     if (task) *task = t;

@@ -48,7 +48,7 @@ torch::Tensor ModlBinProbs(const Modl& m, int bins, double log_scale_min) {
   return torch::exp(ModlLogProb(b, xs, bins, log_scale_min));
 }
 
-void ModlSample(const Modl& m, int bins, double log_scale_min, Rng& rng, bool mode, double* out) {
+void ModlSample(const Modl& m, int bins, double log_scale_min, Rng& rng, bool mode, double* out, double noise_scale) {
   const int64_t D = m.means.size(0), K = m.means.size(1);
   const torch::Tensor lg = m.logits.to(torch::kFloat64).contiguous();
   const torch::Tensor mu = m.means.to(torch::kFloat64).contiguous();
@@ -71,7 +71,7 @@ void ModlSample(const Modl& m, int bins, double log_scale_min, Rng& rng, bool mo
     double x = M[d * K + best];
     if (!mode) {
       const double u = rng.Uniform(1e-5, 1.0 - 1e-5);
-      x += std::exp(std::max(S[d * K + best], log_scale_min)) * (std::log(u) - std::log(1.0 - u));
+      x += noise_scale * std::exp(std::max(S[d * K + best], log_scale_min)) * (std::log(u) - std::log(1.0 - u));
     }
     x = std::clamp(x, -1.0, 1.0);
     out[d] = std::round((x + 1.0) / step) * step - 1.0;

@@ -28,7 +28,10 @@ torch::Tensor ModlBinProbs(const Modl& m, int bins, double log_scale_min);
 // One sample per dimension for a single input (m.* are [D, K], contiguous float): the component by
 // Gumbel-max, then a logistic sample, clamped and quantized; random numbers from `rng`.
 // `mode` = true takes the mean of the most probable component instead (no randomness).
-void ModlSample(const Modl& m, int bins, double log_scale_min, Rng& rng, bool mode, double* out);
+// `noise_scale` multiplies the logistic noise added to the drawn component's mean (1 = a sample of
+// the distribution, 0 = the drawn component's mean); it does not change which component is drawn.
+void ModlSample(const Modl& m, int bins, double log_scale_min, Rng& rng, bool mode, double* out,
+                double noise_scale = 1.0);
 
 // KL(N(mu_q, exp(logvar_q)) || N(mu_p, exp(logvar_p))) summed over the last dimension.
 torch::Tensor GaussianKl(const torch::Tensor& mu_q, const torch::Tensor& logvar_q, const torch::Tensor& mu_p,

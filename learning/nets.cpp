@@ -13,11 +13,12 @@ namespace pg::learning {
 namespace F = torch::nn::functional;
 
 int NetSpec::feat_dim() const {
-  return obs == ObsKind::kState ? kStateDim : config.common().image_embed + kProprioDim;
+  const CommonConfig& c = config.common();
+  return obs == ObsKind::kState ? FeatureDim(c) : c.image_embed + ProprioDim(c);
 }
 int NetSpec::goal_dim() const {
   if (!UsesPlay(method())) return 0;
-  return obs == ObsKind::kState ? kStateDim : config.common().image_embed;
+  return obs == ObsKind::kState ? FeatureDim(config.common()) : config.common().image_embed;
 }
 int NetSpec::policy_in() const {
   int n = feat_dim() + goal_dim();
@@ -47,10 +48,17 @@ NetImpl::NetImpl(const NetSpec& spec) : spec_(spec) {
   const int fd = spec.feat_dim();
   if (spec.method() == Method::kLmp) {
     const auto& l = spec.config.lmp;
-    recog_rnn = register_module(
-        "recog_rnn",
-        torch::nn::GRU(torch::nn::GRUOptions(fd, l.encoder_hidden).batch_first(true).bidirectional(true)));
-    recog_out = register_module("recog_out", torch::nn::Linear(2 * l.encoder_hidden, 2 * l.z_dim));
+    if (l.encoder_mlp) {
+      recog_mlp = register_module("recog_mlp", torch::nn::ModuleList());
+      recog_mlp->push_back(torch::nn::Linear(fd * l.recog_frames, l.encoder_hidden));
+      recog_mlp->push_back(torch::nn::Linear(l.encoder_hidden, l.encoder_hidden));
+      recog_out = register_module("recog_out", torch::nn::Linear(l.encoder_hidden, 2 * l.z_dim));
+    } else {
+      recog_rnn = register_module(
+          "recog_rnn",
+          torch::nn::GRU(torch::nn::GRUOptions(fd, l.encoder_hidden).batch_first(true).bidirectional(true)));
+      recog_out = register_module("recog_out", torch::nn::Linear(2 * l.encoder_hidden, 2 * l.z_dim));
+    }
     prior = register_module("prior", torch::nn::ModuleList());
     int in = fd + spec.goal_dim();
     for (int i = 0; i < l.prior_layers; ++i) {
@@ -59,12 +67,26 @@ NetImpl::NetImpl(const NetSpec& spec) : spec_(spec) {
     }
     prior->push_back(torch::nn::Linear(in, 2 * l.z_dim));
   }
-  policy_rnn = register_module(
-      "policy_rnn",
-      torch::nn::GRU(torch::nn::GRUOptions(spec.policy_in(), c.policy_hidden).num_layers(c.policy_layers).batch_first(true)));
+  if (c.policy_mlp) {
+    policy_mlp = register_module("policy_mlp", torch::nn::ModuleList());
+    int in = spec.policy_in();
+    for (int i = 0; i < c.policy_layers; ++i) {
+      policy_mlp->push_back(torch::nn::Linear(in, c.policy_hidden));
+      in = c.policy_hidden;
+    }
+  } else {
+    policy_rnn = register_module(
+        "policy_rnn",
+        torch::nn::GRU(torch::nn::GRUOptions(spec.policy_in(), c.policy_hidden).num_layers(c.policy_layers).batch_first(true)));
+  }
   policy_out = register_module("policy_out", torch::nn::Linear(c.policy_hidden, kActionDim * 3 * c.mixtures));
-  norm_mean = register_buffer("norm_mean", torch::from_blob(const_cast<float*>(spec.norm.mean.data()), {kStateDim}).clone());
-  norm_std = register_buffer("norm_std", torch::from_blob(const_cast<float*>(spec.norm.std.data()), {kStateDim}).clone());
+  const int F = FeatureDim(c);
+  if (static_cast<int>(spec.norm.mean.size()) != F || static_cast<int>(spec.norm.std.size()) != F)
+    Fail("model", "normaliser has " + std::to_string(spec.norm.mean.size()) + " values, the features " + std::to_string(F));
+  if (spec.range.lo.size() != kActionDim || spec.range.hi.size() != kActionDim)
+    Fail("model", "action range needs " + std::to_string(kActionDim) + " values per end");
+  norm_mean = register_buffer("norm_mean", torch::from_blob(const_cast<float*>(spec.norm.mean.data()), {F}).clone());
+  norm_std = register_buffer("norm_std", torch::from_blob(const_cast<float*>(spec.norm.std.data()), {F}).clone());
 }
 
 void NetImpl::Init(Rng& rng) {
@@ -104,7 +126,7 @@ torch::Tensor NetImpl::Features(const torch::Tensor& states, const torch::Tensor
   const torch::Tensor xs = torch::linspace(-1.0, 1.0, w).view({1, 1, 1, w});
   const torch::Tensor kp = torch::cat({(att * xs).sum({2, 3}), (att * ys).sum({2, 3})}, 1);  // [N, 128]
   torch::Tensor e = vis_fc2(torch::relu(vis_fc1(kp))).reshape({B, T, -1});
-  return torch::cat({e, z.slice(-1, 0, kProprioDim)}, -1);
+  return torch::cat({e, z.slice(-1, 0, ProprioDim(spec_.config.common()))}, -1);
 }
 
 torch::Tensor NetImpl::Goal(const torch::Tensor& feat_last) {
@@ -114,6 +136,14 @@ torch::Tensor NetImpl::Goal(const torch::Tensor& feat_last) {
 
 void NetImpl::Recognize(const torch::Tensor& feats, torch::Tensor* mu, torch::Tensor* logvar) {
   const int H = spec_.config.lmp.encoder_hidden;
+  if (recog_mlp) {
+    torch::Tensor x = feats.reshape({feats.size(0), -1});
+    for (size_t i = 0; i < recog_mlp->size(); ++i) x = torch::relu(recog_mlp[i]->as<torch::nn::Linear>()->forward(x));
+    const auto ml = recog_out(x).chunk(2, -1);
+    *mu = ml[0];
+    *logvar = ml[1];
+    return;
+  }
   const torch::Tensor out = std::get<0>(recog_rnn->forward(feats));  // [B, T, 2H]
   const int64_t T = out.size(1);
   // Forward direction's last output and backward direction's first: each has read the whole window.
@@ -149,10 +179,19 @@ torch::Tensor NetImpl::PolicyInput(const torch::Tensor& feats, const torch::Tens
 }
 
 Modl NetImpl::Policy(const torch::Tensor& input, const torch::Tensor& h, torch::Tensor* h_out) {
-  auto r = h.defined() ? policy_rnn->forward(input, h) : policy_rnn->forward(input);
-  if (h_out) *h_out = std::get<1>(r);
+  torch::Tensor hidden;
+  if (policy_mlp) {
+    hidden = input;
+    for (size_t i = 0; i < policy_mlp->size(); ++i)
+      hidden = torch::relu(policy_mlp[i]->as<torch::nn::Linear>()->forward(hidden));
+    if (h_out) *h_out = torch::Tensor();
+  } else {
+    auto r = h.defined() ? policy_rnn->forward(input, h) : policy_rnn->forward(input);
+    if (h_out) *h_out = std::get<1>(r);
+    hidden = std::get<0>(r);
+  }
   const int K = spec_.config.common().mixtures;
-  torch::Tensor o = policy_out(std::get<0>(r));
+  torch::Tensor o = policy_out(hidden);
   std::vector<int64_t> shape(o.sizes().begin(), o.sizes().end() - 1);
   shape.push_back(kActionDim);
   shape.push_back(3 * K);
@@ -163,23 +202,22 @@ Modl NetImpl::Policy(const torch::Tensor& input, const torch::Tensor& h, torch::
 
 Losses NetImpl::Loss(const Batch& b, const torch::Tensor& eps) {
   const CommonConfig& c = spec_.config.common();
-  const int64_t T = b.states.size(1);
-  const torch::Tensor feats = Features(b.states, b.images);
-  const torch::Tensor steps = feats.slice(1, 0, T - 1);
+  torch::Tensor steps = Features(b.states, b.images);
+  if (b.noise.defined()) steps = steps + b.noise;
   torch::Tensor goal, z, task;
   Losses L;
   L.kl = torch::zeros({});
-  if (UsesPlay(spec_.method())) goal = Goal(feats.select(1, T - 1));
+  if (UsesPlay(spec_.method())) goal = Goal(Features(b.goal, b.goal_images).select(1, 0));
   if (spec_.method() == Method::kLmp) {
     torch::Tensor mq, lq, mp, lp;
-    Recognize(feats, &mq, &lq);
-    Propose(feats.select(1, 0), goal, &mp, &lp);
+    Recognize(Features(b.recog, b.recog_images), &mq, &lq);
+    Propose(Features(b.start, b.start_images).select(1, 0), goal, &mp, &lp);
     z = mq + torch::exp(0.5 * lq) * eps;
     L.kl = GaussianKl(mq, lq, mp, lp).mean();
   }
   if (spec_.method() == Method::kMtbc) task = b.task;
   const Modl m = Policy(PolicyInput(steps, goal, z, task), torch::Tensor(), nullptr);
-  L.nll = -ModlLogProb(m, b.actions.slice(1, 0, T - 1), c.bins, c.log_scale_min).sum(-1).mean();
+  L.nll = -ModlLogProb(m, b.actions, c.bins, c.log_scale_min).sum(-1).mean();
   L.total = spec_.method() == Method::kLmp ? L.nll + spec_.config.lmp.beta * L.kl : L.nll;
   return L;
 }
@@ -199,8 +237,8 @@ std::array<double, kActionDim> RelativeRange(const CommonConfig& c) {
 double WrapPi(double x) { return x - 2.0 * M_PI * std::floor((x + M_PI) / (2.0 * M_PI)); }
 }  // namespace
 
-torch::Tensor NormalizeActions(const torch::Tensor& a, const torch::Tensor& states, const CommonConfig& c) {
-  const auto& b = robot::Bounds();
+torch::Tensor NormalizeActions(const torch::Tensor& a, const torch::Tensor& states, const CommonConfig& c,
+                               const ActionRange& b) {
   const auto r = RelativeRange(c);
   std::vector<torch::Tensor> cols;
   for (int k = 0; k < kActionDim; ++k) {
@@ -216,7 +254,7 @@ torch::Tensor NormalizeActions(const torch::Tensor& a, const torch::Tensor& stat
   return torch::stack(cols, -1).clamp(-1.0, 1.0);
 }
 
-void DenormalizeAction(const double* x, const float* state, const CommonConfig& c, double* a) {
+void DenormalizeAction(const double* x, const float* state, const CommonConfig& c, const ActionRange& ar, double* a) {
   const auto& b = robot::Bounds();
   const auto r = RelativeRange(c);
   for (int k = 0; k < kActionDim; ++k) {
@@ -224,34 +262,86 @@ void DenormalizeAction(const double* x, const float* state, const CommonConfig& 
       a[k] = static_cast<double>(state[k]) + x[k] * r[k];
       if (k == 5) a[k] = WrapPi(a[k]);
     } else {
-      a[k] = b.lo[k] + (x[k] + 1.0) * 0.5 * (b.hi[k] - b.lo[k]);
+      a[k] = ar.lo[k] + (x[k] + 1.0) * 0.5 * (ar.hi[k] - ar.lo[k]);
     }
     a[k] = std::clamp(a[k], b.lo[k], b.hi[k]);
   }
 }
 
-Batch MakeBatch(const std::vector<EpisodeData>& eps, const std::vector<Window>& ws, bool with_task,
-                const CommonConfig& c) {
-  const int64_t B = static_cast<int64_t>(ws.size()), T = ws.front().length;
-  Batch b;
-  b.states = torch::empty({B, T, kStateDim});
-  torch::Tensor acts = torch::empty({B, T, kActionDim});
-  float* s = b.states.data_ptr<float>();
-  float* a = acts.data_ptr<float>();
+namespace {
+// Learner features of the listed steps of windows: [B, n_i, F] (every window the same count).
+torch::Tensor Gather(const std::vector<EpisodeData>& eps, const std::vector<Window>& ws,
+                     const std::vector<std::vector<int>>& offsets, const CommonConfig& c, torch::Tensor* images) {
+  const int64_t B = static_cast<int64_t>(ws.size()), T = static_cast<int64_t>(offsets.front().size());
+  const int F = FeatureDim(c);
+  torch::Tensor out = torch::empty({B, T, F});
+  float* o = out.data_ptr<float>();
   const EpisodeData& e0 = eps[ws[0].episode];
   const bool rgb = !e0.rgb.empty();
-  if (rgb) b.images = torch::empty({B, T, e0.h, e0.w, 3}, torch::kUInt8);
   const size_t img = static_cast<size_t>(e0.h) * e0.w * 3;
+  if (rgb) *images = torch::empty({B, T, e0.h, e0.w, 3}, torch::kUInt8);
+  for (int64_t i = 0; i < B; ++i) {
+    const EpisodeData& e = eps[ws[i].episode];
+    for (int64_t j = 0; j < T; ++j) {
+      const int64_t t = ws[i].start + offsets[i][j];
+      Featurize(&e.state[t * kStateDim], c, o + (i * T + j) * F);
+      if (rgb) std::memcpy(images->data_ptr<uint8_t>() + (i * T + j) * img, &e.rgb[t * img], img);
+    }
+  }
+  return out;
+}
+}  // namespace
+
+torch::Tensor InputNoise(const NetSpec& spec, int64_t B, int64_t P, Rng& rng) {
+  const CommonConfig& c = spec.config.common();
+  if (c.state_noise <= 0 || spec.obs != ObsKind::kState) return torch::Tensor();
+  const int F = FeatureDim(c);
+  const int continuous = F - 6;  // the last six: three buttons, three lamps
+  std::vector<float> v(static_cast<size_t>(B * P * F), 0.0f);
+  for (int64_t i = 0; i < B * P; ++i)
+    for (int k = 0; k < continuous; ++k) v[i * F + k] = static_cast<float>(c.state_noise * rng.Normal());
+  return torch::from_blob(v.data(), {B, P, F}).clone();
+}
+
+std::vector<int> RecogOffsets(const NetSpec& spec, int kappa) {
+  std::vector<int> ro;
+  if (spec.method() != Method::kLmp) return ro;
+  const int R = spec.config.lmp.recog_frames;
+  if (R == 0) {
+    for (int t = 0; t < kappa; ++t) ro.push_back(t);
+  } else {
+    for (int r = 0; r < R; ++r) ro.push_back(static_cast<int>(std::lround(static_cast<double>(r) * (kappa - 1) / (R - 1))));
+  }
+  return ro;
+}
+
+Batch MakeBatch(const std::vector<EpisodeData>& eps, const std::vector<Window>& ws,
+                const std::vector<std::vector<int>>& po, const std::vector<int>& ro, bool with_task,
+                const NetSpec& spec) {
+  const CommonConfig& c = spec.config.common();
+  const int64_t B = static_cast<int64_t>(ws.size()), P = static_cast<int64_t>(po.front().size());
+  Batch b;
+  b.states = Gather(eps, ws, po, c, &b.images);
+  torch::Tensor raw = torch::empty({B, P, kStateDim}), acts = torch::empty({B, P, kActionDim});
   std::vector<int64_t> tasks(B);
   for (int64_t i = 0; i < B; ++i) {
     const EpisodeData& e = eps[ws[i].episode];
-    std::memcpy(s + i * T * kStateDim, &e.state[ws[i].start * kStateDim], sizeof(float) * T * kStateDim);
-    std::memcpy(a + i * T * kActionDim, &e.actions[ws[i].start * kActionDim], sizeof(float) * T * kActionDim);
-    if (rgb)
-      std::memcpy(b.images.data_ptr<uint8_t>() + i * T * img, &e.rgb[ws[i].start * img], img * T);
+    for (int64_t j = 0; j < P; ++j) {
+      const int64_t t = ws[i].start + po[i][j];
+      std::memcpy(raw.data_ptr<float>() + (i * P + j) * kStateDim, &e.state[t * kStateDim], sizeof(float) * kStateDim);
+      std::memcpy(acts.data_ptr<float>() + (i * P + j) * kActionDim, &e.actions[t * kActionDim], sizeof(float) * kActionDim);
+    }
     tasks[i] = e.task;
   }
-  b.actions = NormalizeActions(acts, b.states, c);
+  b.actions = NormalizeActions(acts, raw, c, spec.range);
+  const bool play = UsesPlay(spec.method());
+  if (play || spec.method() == Method::kLmp) {
+    std::vector<std::vector<int>> first(B, std::vector<int>{0}), last(B);
+    for (int64_t i = 0; i < B; ++i) last[i] = {ws[i].length - 1};
+    b.start = Gather(eps, ws, first, c, &b.start_images);
+    b.goal = Gather(eps, ws, last, c, &b.goal_images);
+  }
+  if (!ro.empty()) b.recog = Gather(eps, ws, std::vector<std::vector<int>>(B, ro), c, &b.recog_images);
   if (with_task) b.task = torch::from_blob(tasks.data(), {B}, torch::kInt64).clone();
   return b;
 }

@@ -1,16 +1,22 @@
 // The networks (internal to learning/: includes torch). One module holds every part a method uses:
 //   perception  Phi: state -> (state - mean) / std; rgb -> [conv embedding, standardised proprio]
-//   recognition (lmp)  bidirectional GRU over Phi(window) -> diagonal Gaussian over z
+//   features    the 22-d state as learner features (learning/data.h Featurize: rotation-matrix
+//               columns for orientations by default), standardised
+//   recognition (lmp)  MLP over evenly spaced frames of the window (or a bidirectional GRU)
+//                      -> diagonal Gaussian over z
 //   proposal    (lmp)  MLP on (Phi(s_c), goal) -> diagonal Gaussian over z
-//   policy             GRU on [Phi(s_t), goal (lmp, gcbc), z (lmp), one-hot task (mtbc)]
-//                      -> per action dimension a mixture of discretized logistics
+//   policy             MLP (or GRU) on [Phi(s_t), goal (lmp, gcbc), z (lmp), one-hot task (mtbc)]
+//                      -> per action dimension a mixture of discretized logistics over the
+//                      spec's action range
 // Parameter names (a documented layout Python mirrors, benchmarks/pg_models.py):
-//   conv1-3, vis_fc1, vis_fc2 (rgb), recog_rnn, recog_out, prior.<i> (lmp), policy_rnn, policy_out;
-//   buffers norm_mean, norm_std (22).
+//   conv1-3, vis_fc1, vis_fc2 (rgb), recog_mlp.<i> or recog_rnn, recog_out, prior.<i> (lmp),
+//   policy_mlp.<i> or policy_rnn, policy_out; buffers norm_mean, norm_std (feature size).
 #pragma once
 
 #include <torch/torch.h>
 
+#include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -18,6 +24,7 @@
 #include "learning/config.h"
 #include "learning/data.h"
 #include "learning/modl.h"
+#include "learning/policies.h"
 
 namespace pg::learning {
 
@@ -26,18 +33,25 @@ struct NetSpec {
   ObsKind obs = ObsKind::kState;
   int img_h = 0, img_w = 0;
   Normalizer norm;
+  ActionRange range;  // the bins' range per action dimension
   Method method() const { return config.method; }
   int feat_dim() const;    // Phi(s) size
   int goal_dim() const;    // 0 for bc, mtbc
   int policy_in() const;
 };
 
-// A training batch: B windows of T steps.
+// A training batch of B windows: the P steps the policy is trained on, each window's first step
+// (the proposal's current state), last step (the goal) and the R frames plan recognition reads.
+// States are learner features (Featurize), not yet standardised; images are uint8 HWC (rgb) or
+// undefined.
 struct Batch {
-  torch::Tensor states;   // [B, T, 22] float, raw
-  torch::Tensor images;   // [B, T, H, W, 3] uint8 (rgb) or undefined
-  torch::Tensor actions;  // [B, T, 8] float in [-1, 1] (bounds mapped)
-  torch::Tensor task;     // [B] int64 (mtbc) or undefined
+  torch::Tensor states, images;              // [B, P, F], [B, P, H, W, 3]
+  torch::Tensor actions;                     // [B, P, 8] float in [-1, 1] (the spec's range mapped)
+  torch::Tensor start, start_images;         // [B, 1, F]
+  torch::Tensor goal, goal_images;           // [B, 1, F]
+  torch::Tensor recog, recog_images;         // [B, R, F] (lmp) or undefined
+  torch::Tensor task;                        // [B] int64 (mtbc) or undefined
+  torch::Tensor noise;                       // [B, P, F] added to the standardised policy input, or undefined
 };
 
 struct Losses {
@@ -74,25 +88,43 @@ class NetImpl : public torch::nn::Module {
   torch::nn::Conv2d conv1{nullptr}, conv2{nullptr}, conv3{nullptr};
   torch::nn::Linear vis_fc1{nullptr}, vis_fc2{nullptr};
   torch::nn::GRU recog_rnn{nullptr};
+  torch::nn::ModuleList recog_mlp{nullptr};
   torch::nn::Linear recog_out{nullptr};
   torch::nn::ModuleList prior{nullptr};
   torch::nn::GRU policy_rnn{nullptr};
+  torch::nn::ModuleList policy_mlp{nullptr};
   torch::nn::Linear policy_out{nullptr};
   torch::Tensor norm_mean, norm_std;
 };
 TORCH_MODULE(Net);
 
-// Actions <-> [-1, 1]: absolute dimensions with robot::Bounds(); with c.relative_pos / relative_rot
-// > 0 the pose dimensions as (action - current end-effector pose) over +-relative_* (orientation
-// differences wrapped to (-pi, pi]). `states` are the raw learner states [..., kStateDim] of the
-// same steps (their first 8 values are the end-effector pose and fingers, the action's layout).
-torch::Tensor NormalizeActions(const torch::Tensor& a, const torch::Tensor& states, const CommonConfig& c);
+// Actions <-> [-1, 1]: absolute dimensions over `r` (the spec's range); with c.relative_pos /
+// relative_rot > 0 the pose dimensions as (action - current end-effector pose) over +-relative_*
+// (orientation differences wrapped to (-pi, pi]). `states` are the raw 22-d learner states
+// [..., kStateDim] of the same steps (their first 8 values are the end-effector pose and fingers,
+// the action's layout).
+torch::Tensor NormalizeActions(const torch::Tensor& a, const torch::Tensor& states, const CommonConfig& c,
+                               const ActionRange& r);
 // The inverse for one step; `state` = the raw learner state the action is taken in. The result is
 // inside robot::Bounds() (yaw wrapped, the rest clamped).
-void DenormalizeAction(const double* x, const float* state, const CommonConfig& c, double* a);
+void DenormalizeAction(const double* x, const float* state, const CommonConfig& c, const ActionRange& r, double* a);
 
-// A batch of windows from episodes (images copied when the episodes have them).
-Batch MakeBatch(const std::vector<EpisodeData>& eps, const std::vector<Window>& windows, bool with_task,
-                const CommonConfig& c);
+// The window offsets plan recognition reads for a window of `kappa` steps: every step, or
+// recog_frames evenly spaced (first and last included). Empty for methods without recognition.
+std::vector<int> RecogOffsets(const NetSpec& spec, int kappa);
+
+// Seeded input noise for a batch (CommonConfig::state_noise): [B, P, F], zero on buttons and lamps;
+// undefined when state_noise = 0 or for pixel models.
+torch::Tensor InputNoise(const NetSpec& spec, int64_t B, int64_t P, Rng& rng);
+
+// A batch from episodes (images copied when the episodes have them): window i trains the policy on
+// steps windows[i].start + policy_offsets[i][j], and plan recognition reads the steps at
+// recog_offsets (the same for every window: one kappa per batch; empty = none).
+Batch MakeBatch(const std::vector<EpisodeData>& eps, const std::vector<Window>& windows,
+                const std::vector<std::vector<int>>& policy_offsets, const std::vector<int>& recog_offsets,
+                bool with_task, const NetSpec& spec);
+
+// Policies over trained networks (learning/policies.h): bc keys its nets by task, others by -1.
+std::unique_ptr<rollout::PolicyFactory> PoliciesFromNets(std::map<int, Net> nets, const PolicyOptions& opt);
 
 }  // namespace pg::learning

@@ -2,6 +2,7 @@
 
 #include <torch/torch.h>
 
+#include <cmath>
 #include <filesystem>
 #include <map>
 
@@ -15,11 +16,14 @@ namespace {
 
 // Features of one observation: [1, 1, F].
 torch::Tensor ObsFeatures(Net& net, const rollout::Observation& o) {
-  const auto s = rollout::StateVector(o);
-  std::vector<float> v(s.begin(), s.end());
-  const torch::Tensor st = torch::from_blob(v.data(), {1, 1, kStateDim}).clone();
-  torch::Tensor img;
   const NetSpec& spec = net->spec();
+  const auto s = rollout::StateVector(o);
+  float raw[kStateDim];
+  for (int k = 0; k < kStateDim; ++k) raw[k] = static_cast<float>(s[k]);
+  const int F = FeatureDim(spec.config.common());
+  torch::Tensor st = torch::empty({1, 1, F});
+  Featurize(raw, spec.config.common(), st.data_ptr<float>());
+  torch::Tensor img;
   if (spec.obs == ObsKind::kRgb) {
     if (o.rgb_height != spec.img_h || o.rgb_width != spec.img_w ||
         o.rgb.size() != static_cast<size_t>(spec.img_h) * spec.img_w * 3)
@@ -88,12 +92,19 @@ class NetPolicy : public rollout::Policy {
     h_ = h;
     Modl one{m.logits.reshape({kActionDim, -1}), m.means.reshape({kActionDim, -1}), m.log_scales.reshape({kActionDim, -1})};
     double x[kActionDim];
-    ModlSample(one, c.bins, c.log_scale_min, rng_, opt_.action_mode, x);
+    ModlSample(one, c.bins, c.log_scale_min, rng_, opt_.action_mode, x,
+               opt_.sample_noise >= 0 ? opt_.sample_noise : c.sample_noise);
     robot::Action a;
     const auto sv = rollout::StateVector(obs);
     float st[kStateDim];
     for (int k = 0; k < kStateDim; ++k) st[k] = static_cast<float>(sv[k]);
-    DenormalizeAction(x, st, c, a.data());
+    DenormalizeAction(x, st, c, spec.range, a.data());
+    if (c.max_target_m > 0) {
+      const double d[3] = {a[0] - sv[0], a[1] - sv[1], a[2] - sv[2]};
+      const double n = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+      if (n > c.max_target_m)
+        for (int k = 0; k < 3; ++k) a[k] = sv[k] + d[k] * (c.max_target_m / n);
+    }
     return a;
   }
 
@@ -121,6 +132,11 @@ class Factory : public rollout::PolicyFactory {
 };
 
 }  // namespace
+
+std::unique_ptr<rollout::PolicyFactory> PoliciesFromNets(std::map<int, Net> nets, const PolicyOptions& opt) {
+  if (nets.empty()) Fail("policy", "no networks");
+  return std::make_unique<Factory>(std::move(nets), opt);
+}
 
 std::unique_ptr<rollout::PolicyFactory> LoadPolicies(const std::string& dir, const PolicyOptions& opt) {
   namespace fs = std::filesystem;

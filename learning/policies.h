@@ -21,6 +21,7 @@ struct PolicyOptions {
   bool action_mode = false;  // the most probable component's mean instead of a sample
   int replan_every = 0;      // 0 = the model's config (32 by default)
   int threads = 0;           // > 0: torch::set_num_threads
+  double sample_noise = -1;  // >= 0: overrides the model's sample_noise (learning/config.h)
 };
 
 // `dir` is a run directory of pg-train (or a bc task's subdirectory). Throws a one-line pg::Error

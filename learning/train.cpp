@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <map>
 #include <fstream>
 #include <sstream>
 
@@ -44,9 +45,20 @@ Drawn Draw(const std::vector<EpisodeData>& eps, const WindowSampler& ws, Rng& rn
   const CommonConfig& c = spec.config.common();
   const int kappa = ws.DrawKappa(rng);
   std::vector<Window> w(static_cast<size_t>(c.batch));
-  for (auto& x : w) x = ws.Draw(rng, kappa);
+  std::vector<std::vector<int>> po(w.size());
+  for (size_t i = 0; i < w.size(); ++i) {
+    w[i] = ws.Draw(rng, kappa);
+    // The policy's steps: every step before the goal, or policy_frames drawn among them.
+    if (c.policy_frames == 0) {
+      for (int t = 0; t + 1 < kappa; ++t) po[i].push_back(t);
+    } else {
+      for (int j = 0; j < c.policy_frames; ++j) po[i].push_back(static_cast<int>(rng.Below(static_cast<uint64_t>(kappa - 1))));
+    }
+  }
+  const std::vector<int> ro = RecogOffsets(spec, kappa);
   Drawn d;
-  d.batch = MakeBatch(eps, w, spec.method() == Method::kMtbc, c);
+  d.batch = MakeBatch(eps, w, po, ro, spec.method() == Method::kMtbc, spec);
+  d.batch.noise = InputNoise(spec, c.batch, static_cast<int64_t>(po.front().size()), rng);
   if (spec.method() == Method::kLmp) d.eps = Noise(rng, c.batch, spec.config.lmp.z_dim);
   return d;
 }
@@ -174,9 +186,30 @@ struct Job {
 };
 
 // Trains one model into job.dir, continuing from job.dir/checkpoint.pt when it exists.
+// The learning rate at (1-based) step `step` of `steps`: constant, or cosine from lr to lr_final.
+double LrAt(const CommonConfig& c, int64_t step, int64_t steps) {
+  if (!c.cosine || steps <= 1) return c.lr;
+  const double f = static_cast<double>(step - 1) / static_cast<double>(steps - 1);
+  return c.lr_final + 0.5 * (c.lr - c.lr_final) * (1.0 + std::cos(M_PI * f));
+}
+
+// The best closed-loop validation so far of a run (DIR/best/score.json), or -1.
+double ReadBestScore(const std::string& dir) {
+  const std::string p = dir + "/best/score.json";
+  if (!fs::exists(p) || !fs::exists(dir + "/best/model.pt")) return -1;
+  const std::vector<char> b = ReadBytes(p);
+  try {
+    return nlohmann::json::parse(std::string(b.begin(), b.end())).at("val_success").get<double>();
+  } catch (const nlohmann::json::exception& e) {
+    Fail(p, std::string("unreadable: ") + e.what());
+  }
+}
+
 void TrainOne(const Job& job, const AnyConfig& config, ObsKind obs, const TrainData& td,
-              const std::vector<EpisodeData>& train, const std::vector<EpisodeData>& val, int64_t steps,
-              int64_t checkpoint_every, bool quiet) {
+              std::vector<EpisodeData> train, std::vector<EpisodeData> val, int64_t steps,
+              int64_t checkpoint_every, bool quiet, const TrainOptions& opts) {
+  RelabelLead(&train, config.common().label_lead);
+  RelabelLead(&val, config.common().label_lead);
   if (fs::exists(job.dir + "/model.pt") && fs::exists(job.dir + "/model.json")) {
     LoadModel(job.dir);  // finished earlier: check it is intact
     return;
@@ -187,8 +220,9 @@ void TrainOne(const Job& job, const AnyConfig& config, ObsKind obs, const TrainD
   spec.obs = obs;
   spec.img_h = td.h;
   spec.img_w = td.w;
-  spec.norm = ComputeNormalizer(train);
   const CommonConfig& c = config.common();
+  spec.norm = ComputeNormalizer(train, c);
+  spec.range = ComputeActionRange(train, c);
 
   Rng root(job.seed);
   Rng init = root.Fork(), rng = root.Fork(), vrng = root.Fork();
@@ -200,7 +234,10 @@ void TrainOne(const Job& job, const AnyConfig& config, ObsKind obs, const TrainD
   std::vector<Drawn> vb;
   if (!val.empty() && c.val_every > 0) {
     const WindowSampler vs(Lengths(val), c.kappa_low, c.kappa_high);
-    for (int i = 0; i < c.val_batches; ++i) vb.push_back(Draw(val, vs, vrng, spec));
+    for (int i = 0; i < c.val_batches; ++i) {
+      vb.push_back(Draw(val, vs, vrng, spec));
+      vb.back().batch.noise = torch::Tensor();  // validation loss on clean inputs
+    }
   }
   auto val_loss = [&]() {
     torch::NoGradGuard ng;
@@ -210,12 +247,33 @@ void TrainOne(const Job& job, const AnyConfig& config, ObsKind obs, const TrainD
   };
 
   const std::string ckpt = job.dir + "/checkpoint.pt";
-  std::string metrics = "step,loss,nll,kl,val_loss,lr,seconds\n";
+  std::string metrics = "step,loss,nll,kl,val_loss,lr,seconds,val_success\n";
   int64_t step = 0;
   double seconds0 = 0;
   if (fs::exists(ckpt)) ReadCheckpoint(ckpt, net, opt, &step, &rng, &seconds0, &metrics);
   const auto t0 = std::chrono::steady_clock::now();
   auto seconds = [&] { return seconds0 + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+
+  const bool validating = opts.validate && opts.validate_every > 0;
+  double best = validating ? ReadBestScore(job.dir) : -1;
+  auto validate = [&]() {
+    net->eval();
+    std::map<int, Net> nets;
+    nets.emplace(job.task, net);
+    const auto factory = PoliciesFromNets(nets, PolicyOptions());
+    const double sr = opts.validate(*factory, MethodName(config.method), job.task);
+    net->train();
+    if (sr > best) {
+      best = sr;
+      fs::create_directories(job.dir + "/best");
+      SaveModel(job.dir + "/best", net, job.task);
+      nlohmann::ordered_json j;
+      j["step"] = step;
+      j["val_success"] = sr;
+      WriteFileAtomic(job.dir + "/best/score.json", j.dump(2) + "\n");
+    }
+    return sr;
+  };
 
   Progress prog(job.label, steps, step, quiet);
   double loss_avg = NAN, nll_avg = 0, kl_avg = 0;
@@ -225,6 +283,7 @@ void TrainOne(const Job& job, const AnyConfig& config, ObsKind obs, const TrainD
   net->train();
   while (step < steps) {
     const Drawn d = Draw(train, sampler, rng, spec);
+    opt.lr = LrAt(c, step + 1, steps);
     const Losses L = TrainStep(net, opt, d.batch, d.eps, c.grad_clip);
     ++step;
     const double lt = L.total.item<double>();
@@ -235,12 +294,18 @@ void TrainOne(const Job& job, const AnyConfig& config, ObsKind obs, const TrainD
     ++n_avg;
     double vl = NAN;
     if (!vb.empty() && (step % c.val_every == 0 || step == steps)) vl = last_val = val_loss();
-    if (step % c.log_every == 0 || step == steps || std::isfinite(vl)) {
+    double vs = NAN;
+    if (validating && (step % opts.validate_every == 0 || step == steps)) {
+      vs = validate();
+      if (!quiet) std::fprintf(stderr, "%s: step %lld closed-loop val success %.1f%% (best %.1f%%)\n", job.label.c_str(),
+                               static_cast<long long>(step), 100 * vs, 100 * best);
+    }
+    if (step % c.log_every == 0 || step == steps || std::isfinite(vl) || std::isfinite(vs)) {
       loss_avg = sum_loss / n_avg;
       nll_avg = sum_nll / n_avg;
       kl_avg = sum_kl / n_avg;
       metrics += std::to_string(step) + "," + Fmt(loss_avg) + "," + Fmt(nll_avg) + "," + Fmt(kl_avg) + "," + Fmt(vl) +
-                 "," + Fmt(c.lr) + "," + Fmt(seconds()) + "\n";
+                 "," + Fmt(opt.lr) + "," + Fmt(seconds()) + "," + Fmt(vs) + "\n";
       sum_loss = sum_nll = sum_kl = 0;
       n_avg = 0;
     }
@@ -254,7 +319,15 @@ void TrainOne(const Job& job, const AnyConfig& config, ObsKind obs, const TrainD
   WriteCheckpoint(ckpt, net, opt, step, rng, seconds(), metrics);
   WriteFileAtomic(job.dir + "/metrics.csv", metrics);
   DrawCurve(ReadMetricsCsv(metrics), job.label + " (" + std::to_string(steps) + " steps)", job.dir + "/curve.png");
-  SaveModel(job.dir, net, job.task);
+  if (validating && fs::exists(job.dir + "/best/model.pt")) {
+    // The best validated weights are the run's model; the last ones stay beside them.
+    fs::create_directories(job.dir + "/last");
+    SaveModel(job.dir + "/last", net, job.task);
+    Net b = LoadModel(job.dir + "/best");
+    SaveModel(job.dir, b, job.task);
+  } else {
+    SaveModel(job.dir, net, job.task);
+  }
 }
 
 struct Resolved {
@@ -345,6 +418,8 @@ void Train(const TrainOptions& in) {
     j["threads"] = o.threads;
     j["checkpoint_every"] = o.checkpoint_every;
     j["tasks"] = o.tasks;
+    j["validation"] = in.validation_json.empty() ? nlohmann::ordered_json(nullptr)
+                                                 : nlohmann::ordered_json::parse(in.validation_json);
     j["config_file"] = o.config_path.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(o.config_path);
     j["git"] = GitHash();
     j["torch_threads"] = torch::get_num_threads();
@@ -353,7 +428,7 @@ void Train(const TrainOptions& in) {
   }
   const std::string base = std::string("pg-train ") + MethodName(o.method);
   if (o.method != Method::kBc) {
-    TrainOne(Job{o.out, base, -1, o.seed}, r.config, o.obs, td, td.train, td.val, o.steps, o.checkpoint_every, o.quiet);
+    TrainOne(Job{o.out, base, -1, o.seed}, r.config, o.obs, td, td.train, td.val, o.steps, o.checkpoint_every, o.quiet, in);
     return;
   }
   for (size_t i = 0; i < tasks.size(); ++i) {
@@ -368,7 +443,7 @@ void Train(const TrainOptions& in) {
     Job job{o.out + "/" + TaskNames()[t],
             base + " " + TaskNames()[t] + " (" + std::to_string(i + 1) + "/" + std::to_string(tasks.size()) + ")", t,
             seeds.NextU64()};
-    TrainOne(job, r.config, o.obs, td, tr, va, o.steps, o.checkpoint_every, o.quiet);
+    TrainOne(job, r.config, o.obs, td, tr, va, o.steps, o.checkpoint_every, o.quiet, in);
   }
 }
 

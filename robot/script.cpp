@@ -1,5 +1,6 @@
 #include "robot/script.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.h"
@@ -63,7 +64,8 @@ std::vector<Waypoint> Script(const std::string& name) {
   Fail("--script", "unknown script '" + name + "' (known: " + names + ")");
 }
 
-std::vector<Action> Interpolate(const Action& start, const std::vector<Waypoint>& path, double control_hz) {
+std::vector<Action> Interpolate(const Action& start, const std::vector<Waypoint>& path, double control_hz, int lead) {
+  if (lead < 0) Fail("lead", "must be >= 0 control steps");
   std::vector<Action> out;
   Action from = start;
   for (const Waypoint& w : path) {
@@ -78,6 +80,10 @@ std::vector<Action> Interpolate(const Action& start, const std::vector<Waypoint>
       out.push_back(a);
     }
     from = to;
+  }
+  if (lead > 0 && !out.empty()) {
+    const size_t n = out.size();
+    for (size_t t = 0; t < n; ++t) out[t] = out[std::min(n - 1, t + static_cast<size_t>(lead))];
   }
   return out;
 }

@@ -18,7 +18,7 @@ void ExpertPolicy::Reset(const Goal& goal, uint64_t seed) {
   const robot::Controller& c = env().controller();
   Rng rng(seed);
   const auto path = experts_.Plan(t, tasks::Snap(c, s), rng, &intended_);
-  actions_ = robot::Interpolate(c.HoldAction(s), path, c.model().control_hz);
+  actions_ = robot::Interpolate(c.HoldAction(s), path, c.model().control_hz, experts_.lead());
   next_ = 0;
 }
 

@@ -7,11 +7,12 @@
 #
 #   scripts/main_job.sh [--full] [--out DIR] [--threads N]
 #
-# default  ~30 minutes on 2 cores: 60 min of play, 20/5/10 expert demos per task, short training,
-#          robustness at 0, 0.1, ..., 0.4 m.
-# --full   the paper-scale experiment: 180 min of play, 100/10/10 demos per task, training steps
-#          as chosen on the validation split (docs/learning.md), 3 LMP seeds, robustness at 0,
-#          0.05, ..., 0.4 m (4 methods: LMP seed 1), and the data ablation (30/60/90/180 min).
+# default  ~25 minutes on 2 cores: 60 min of play, 100/10/10 expert demos per task, 10k updates for
+#          LMP and GCBC, 8k for Multitask BC, 1.5k per BC task, each model kept at its best
+#          closed-loop validation success (val split), robustness at 0, 0.1, ..., 0.4 m.
+# --full   the paper-scale experiment: 180 min of play, 100/10/10 demos per task, 3 seeds of every
+#          method, robustness at 0, 0.05, ..., 0.4 m (4 methods: seed 1), and the data ablation
+#          (30/60/90/180 min).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 full=0
@@ -31,22 +32,30 @@ B=build
 if [ $full -eq 1 ]; then
   out=${out:-runs/full}
   play_min=${PG_PLAY_MINUTES:-180}; demos=${PG_DEMOS:-100}; val=10; test=10
-  steps_lmp=${PG_STEPS_LMP:-1500}; steps_gcbc=${PG_STEPS_GCBC:-1500}; steps_bc=${PG_STEPS_BC:-150}; steps_mtbc=${PG_STEPS_MTBC:-1500}
-  lmp_seeds="1 2 3"; levels="0 0.05 0.1 0.15 0.2 0.25 0.3 0.35 0.4"; ablation="30 60 90 180"
+  steps_lmp=${PG_STEPS_LMP:-10000}; steps_gcbc=${PG_STEPS_GCBC:-10000}; steps_bc=${PG_STEPS_BC:-1500}; steps_mtbc=${PG_STEPS_MTBC:-8000}
+  seeds="1 2 3"; levels="0 0.05 0.1 0.15 0.2 0.25 0.3 0.35 0.4"; ablation="30 60 90 180"
 else
   out=${out:-runs/main}
-  play_min=${PG_PLAY_MINUTES:-60}; demos=${PG_DEMOS:-20}; val=5; test=10
-  steps_lmp=${PG_STEPS_LMP:-1200}; steps_gcbc=${PG_STEPS_GCBC:-1200}; steps_bc=${PG_STEPS_BC:-80}; steps_mtbc=${PG_STEPS_MTBC:-800}
-  lmp_seeds="1"; levels="0 0.1 0.2 0.3 0.4"; ablation=""
+  play_min=${PG_PLAY_MINUTES:-60}; demos=${PG_DEMOS:-100}; val=10; test=10
+  steps_lmp=${PG_STEPS_LMP:-10000}; steps_gcbc=${PG_STEPS_GCBC:-10000}; steps_bc=${PG_STEPS_BC:-1500}; steps_mtbc=${PG_STEPS_MTBC:-8000}
+  seeds="1"; levels="0 0.1 0.2 0.3 0.4"; ablation=""
 fi
+# Closed-loop validation during training (pg-train --val-data: the expert set's val split, the
+# protocol of pg-eval): the weights with the best validation success are the model.
+val_every_play=${PG_VAL_EVERY_PLAY:-2500}; val_every_bc=${PG_VAL_EVERY_BC:-500}; val_every_mtbc=${PG_VAL_EVERY_MTBC:-2000}
 mkdir -p "$out"
 t0=$(date +%s)
-stage() { printf '\n== [%4ds] %s\n' $(( $(date +%s) - t0 )) "$*" >&2; }
+stage_names=(); stage_starts=()
+stage() {
+  printf '\n== [%4ds] %s\n' $(( $(date +%s) - t0 )) "$*" >&2
+  stage_names+=("${1%%:*}"); stage_starts+=("$(date +%s)")
+}
 git_hash=$(git rev-parse --short=12 HEAD 2>/dev/null || echo unknown)
 cat > "$out/main_job.json" <<JSON
 {"command": "scripts/main_job.sh$([ $full -eq 1 ] && echo ' --full')", "git": "$git_hash", "play_minutes": $play_min,
  "demos": $demos, "val": $val, "test": $test, "steps": {"lmp": $steps_lmp, "gcbc": $steps_gcbc, "bc": $steps_bc, "mtbc": $steps_mtbc},
- "lmp_seeds": "$lmp_seeds", "levels": "$levels", "threads": $threads}
+ "seeds": "$seeds", "levels": "$levels", "threads": $threads,
+ "validation": {"every": {"play": $val_every_play, "bc": $val_every_bc, "mtbc": $val_every_mtbc}, "per_task": {"play": 5, "bc": $val, "mtbc": 5}}}
 JSON
 
 stage "collect: $play_min minutes of play"
@@ -59,11 +68,16 @@ stage "collect: expert demos ($demos train / $val val / $test test per task)"
 # an LMP step took 123 ms on 1 thread, 112 ms on 2). A model is
 # reproducible from its seed and thread count, so the lane layout never changes a result.
 train_cmd() {  # method data steps seed dir: the command that trains (or resumes) one model
-  local dir="$5"
+  local dir="$5" every per
+  case "$1" in
+    lmp|gcbc) every=$val_every_play; per=5 ;;
+    bc) every=$val_every_bc; per=$val ;;
+    *) every=$val_every_mtbc; per=5 ;;
+  esac
   if [ -f "$dir/config.json" ]; then
     echo "$B/pg-train --resume $dir"
   else
-    echo "$B/pg-train --method $1 --data $2 --steps $3 --seed $4 --threads 1 --checkpoint-every 500 --out $dir"
+    echo "$B/pg-train --method $1 --data $2 --steps $3 --seed $4 --threads 1 --checkpoint-every 500 --out $dir --val-data $out/expert.h5 --val-every $every --val-per-task $per"
   fi
 }
 queue=()
@@ -103,13 +117,13 @@ run_queue() {  # runs the queued trainings, $threads at a time, with a progress 
   done
 }
 models=()
-for s in $lmp_seeds; do
+for s in $seeds; do  # the longest training first: the lanes finish together
+  enqueue bc "$out/expert.h5" "$steps_bc" "$s" "$out/models/bc_s$s"; models+=("$out/models/bc_s$s")
   enqueue lmp "$out/play.h5" "$steps_lmp" "$s" "$out/models/lmp_s$s"; models+=("$out/models/lmp_s$s")
+  enqueue gcbc "$out/play.h5" "$steps_gcbc" "$s" "$out/models/gcbc_s$s"; models+=("$out/models/gcbc_s$s")
+  enqueue mtbc "$out/expert.h5" "$steps_mtbc" "$s" "$out/models/mtbc_s$s"; models+=("$out/models/mtbc_s$s")
 done
-enqueue gcbc "$out/play.h5" "$steps_gcbc" 1 "$out/models/gcbc_s1"; models+=("$out/models/gcbc_s1")
-enqueue mtbc "$out/expert.h5" "$steps_mtbc" 1 "$out/models/mtbc_s1"; models+=("$out/models/mtbc_s1")
-enqueue bc "$out/expert.h5" "$steps_bc" 1 "$out/models/bc_s1"; models+=("$out/models/bc_s1")
-stage "train: Play-LMP (seeds $lmp_seeds, $steps_lmp steps), Play-GCBC ($steps_gcbc), Multitask BC ($steps_mtbc), BC (18 x $steps_bc); $threads at a time"
+stage "train: Play-LMP ($steps_lmp updates), Play-GCBC ($steps_gcbc), Multitask BC ($steps_mtbc), BC (18 x $steps_bc); seeds $seeds; $threads at a time"
 run_queue
 
 stage "evaluate: 18 tasks, test split"
@@ -150,5 +164,12 @@ if [ -n "$ablation" ]; then
 fi
 
 stage "done in $(( $(date +%s) - t0 )) s: $out/eval/results.md, $out/robustness/robustness.png"
+{
+  echo "| stage | wall time (s) |"; echo "|---|---|"
+  for i in $(seq 0 $(( ${#stage_names[@]} - 2 ))); do
+    echo "| ${stage_names[$i]} | $(( ${stage_starts[$((i + 1))]} - ${stage_starts[$i]} )) |"
+  done
+  echo "| total | $(( $(date +%s) - t0 )) |"
+} | tee "$out/stage_times.md" >&2
 sed -n '/## 18-task success/,/## Per task/p' "$out/eval/results.md" | sed '$d'
 sed -n '/## Success % against/,$p' "$out/robustness/results.md"

@@ -44,8 +44,10 @@ Path GoHome(const robot::Controller& c, double speed);
 
 class Experts {
  public:
-  explicit Experts(const robot::Controller& c) : c_(c) {}
+  // `lead`: control steps the commanded target runs ahead of the planned path (robot::Interpolate).
+  explicit Experts(const robot::Controller& c, int lead = robot::kDefaultLeadSteps) : c_(c), lead_(lead) {}
   const robot::Controller& controller() const { return c_; }
+  int lead() const { return lead_; }
 
   // A settled start state for task t, the robot near its home pose (a narrow distribution).
   physics::State SampleStart(Task t, Rng& rng, physics::World* scratch) const;
@@ -55,6 +57,7 @@ class Experts {
 
  private:
   const robot::Controller& c_;
+  int lead_ = robot::kDefaultLeadSteps;
 };
 
 }  // namespace pg::tasks

@@ -21,6 +21,7 @@ struct OperatorOptions {
   double noise_m = 0.008;             // waypoint jitter
   double min_speed = 0.6, max_speed = 1.5;
   double retry_boost = 6.0;           // weight multiplier of a behaviour that just failed
+  int lead_steps = robot::kDefaultLeadSteps;  // the commanded target runs this far ahead of the path
 };
 
 class Operator {

@@ -25,7 +25,7 @@ robot::Action PlayGenerator::Next(const physics::State& s, Rng& rng) {
     block_rot_at_start_ = rot;
     const prim::Path path = op_.Next(snap, rng, &behaviour_, retry);
     if (!retry.empty() && behaviour_ == retry) ++retries_;
-    const auto actions = robot::Interpolate(c_.HoldAction(s), path, c_.model().control_hz);
+    const auto actions = robot::Interpolate(c_.HoldAction(s), path, c_.model().control_hz, lead_);
     queue_.assign(actions.begin(), actions.end());
     ++started_;
   }

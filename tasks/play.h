@@ -10,7 +10,7 @@ namespace pg::tasks {
 
 class PlayGenerator {
  public:
-  PlayGenerator(const robot::Controller& c, OperatorOptions o = OperatorOptions()) : c_(c), op_(c, o) {}
+  PlayGenerator(const robot::Controller& c, OperatorOptions o = OperatorOptions()) : c_(c), op_(c, o), lead_(o.lead_steps) {}
   // Forget any behaviour in progress (at the start of a segment).
   void Reset() { queue_.clear(); }
   // The next action; plans the next behaviour from `s` when the current one is finished.
@@ -24,6 +24,7 @@ class PlayGenerator {
  private:
   const robot::Controller& c_;
   Operator op_;
+  int lead_ = 0;
   std::deque<robot::Action> queue_;
   std::string behaviour_;
   Eigen::Vector3d block_at_start_ = Eigen::Vector3d::Zero();

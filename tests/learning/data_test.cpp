@@ -1,11 +1,13 @@
 // Windows, configs, task names and dataset checks of the learner (no torch needed).
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <set>
 
 #include "core/error.h"
 #include "learning/config.h"
 #include "learning/data.h"
+#include "robot/spaces.h"
 #include "tasks/tasks.h"
 #include "test_util.h"
 #include "tiny_data.h"
@@ -70,7 +72,7 @@ TEST_CASE("Configs: round trip, unknown keys, ranges and types fail in one line 
   CHECK(c.lmp.beta == 0.05);
   CHECK(c.lmp.kappa_low == 20);
   CHECK(c.lmp.kappa_high == 160);  // keys left out keep the method's default (play: [64, 160])
-  CHECK(DefaultConfig(Method::kBc).bc.kappa_high == 64);
+  CHECK(DefaultConfig(Method::kBc).bc.kappa_high == 2);  // bc: a window is one step and the next
   CHECK(DefaultConfig(Method::kGcbc).gcbc.kappa_low == 64);
   auto err = [](Method m, const std::string& text) {
     try {
@@ -105,9 +107,17 @@ TEST_CASE("Training data: splits, clipping, normalisation and the dataset kind")
   CHECK(p.train[0].state.size() == 90u * kStateDim);
   CHECK(p.train[0].state[19] == 0.0f);  // red lamp off at the start, on later
   CHECK(p.train[0].state[89 * kStateDim + 19] == 1.0f);
-  const Normalizer z = ComputeNormalizer(p.train);
+  CommonConfig euler;
+  euler.rot_features = 0;
+  const Normalizer z = ComputeNormalizer(p.train, euler);
+  REQUIRE(z.std.size() == static_cast<size_t>(kStateDim));
   CHECK(z.std[20] == 1.0f);  // a constant column (green lamp never lit)
   CHECK(z.std[0] > 0.0f);
+  CommonConfig rot;  // default: rotation-matrix features, 28 columns, std floored
+  const Normalizer zr = ComputeNormalizer(p.train, rot);
+  REQUIRE(zr.std.size() == 28u);
+  CHECK(zr.std[26] == 1.0f);  // the green lamp again (column 20 + 6)
+  for (float v : zr.std) CHECK(v >= static_cast<float>(rot.std_floor));
   const TrainData e = LoadTrainData(expert, Method::kMtbc, ObsKind::kState);
   CHECK(e.train.size() == 6);
   CHECK(e.val.size() == 2);
@@ -119,4 +129,72 @@ TEST_CASE("Training data: splits, clipping, normalisation and the dataset kind")
                     play + ": dataset kind is 'play' but --method bc needs an expert dataset");
   CHECK_THROWS_WITH(LoadTrainData(play, Method::kGcbc, ObsKind::kRgb), Catch::Contains("obs/rgb: missing"));
   CHECK_THROWS_WITH(LoadTrainData(expert, Method::kBc, ObsKind::kState, 9), Catch::Contains("no training demos"));
+}
+
+TEST_CASE("Features: rotation-matrix columns are the rotation, continuous across gimbal lock and the yaw seam") {
+  CommonConfig c;  // rot_features = 1
+  REQUIRE(FeatureDim(c) == 28);
+  auto feats = [&](double r, double p, double y) {
+    float s[kStateDim] = {};
+    s[0] = 0.1f, s[1] = -0.2f, s[2] = 0.7f, s[6] = 0.03f, s[7] = 0.03f;
+    s[3] = static_cast<float>(r), s[4] = static_cast<float>(p), s[5] = static_cast<float>(y);
+    s[11] = static_cast<float>(r), s[12] = static_cast<float>(p), s[13] = static_cast<float>(y);
+    s[19] = 1.0f;
+    std::vector<float> f(28);
+    Featurize(s, c, f.data());
+    return f;
+  };
+  // R = Rz(y) Ry(p) Rx(r): column 0 of (0, 0, pi/2) is (0, 1, 0), column 1 is (-1, 0, 0).
+  const auto f0 = feats(0, 0, M_PI / 2);
+  CHECK(f0[3] == Approx(0).margin(1e-6));
+  CHECK(f0[4] == Approx(1));
+  CHECK(f0[6] == Approx(-1));
+  CHECK(f0[9] == Approx(0.03));   // fingers follow the ee rotation
+  CHECK(f0[11] == Approx(0.1f).margin(0));  // block position (state columns 8-10)
+  CHECK(f0[25] == Approx(1));    // red lamp (state 19 -> feature 25)
+  // Two Euler triples of one rotation (pitch pi/2: roll and yaw trade off) give the same
+  // features, though their angles differ by a radian.
+  const auto a = feats(0.3, M_PI / 2, 0.5), b = feats(1.3, M_PI / 2, 1.5);
+  for (int k : {3, 4, 5, 6, 7, 8, 14, 15, 16, 17, 18, 19}) CHECK(a[k] == Approx(b[k]).margin(1e-6));
+  // Yaw just below +pi and just above -pi are neighbours.
+  const auto u = feats(0, 0, M_PI - 1e-4), v = feats(0, 0, -M_PI + 1e-4);
+  for (int k = 3; k < 9; ++k) CHECK(std::abs(u[k] - v[k]) < 1e-3);
+  CommonConfig e;
+  e.rot_features = 0;
+  REQUIRE(FeatureDim(e) == kStateDim);
+}
+
+TEST_CASE("Label lead and the action range: pose labels from H steps later, bins over the data's range") {
+  test::TempDir dir;
+  const std::string play = (dir.path / "play.h5").string();
+  test::WriteTinyPlay(play, 2, 30);
+  TrainData p = LoadTrainData(play, Method::kGcbc, ObsKind::kState);
+  std::vector<EpisodeData> eps = p.train;
+  const std::vector<EpisodeData> orig = eps;
+  RelabelLead(&eps, 4);
+  const EpisodeData& e = eps[0];
+  for (int64_t t = 0; t < e.n; ++t) {
+    const int64_t u = std::min<int64_t>(e.n - 1, t + 4);
+    for (int k = 0; k < 6; ++k) REQUIRE(e.actions[t * kActionDim + k] == e.state[u * kStateDim + k]);
+    for (int k = 6; k < 8; ++k) REQUIRE(e.actions[t * kActionDim + k] == orig[0].actions[t * kActionDim + k]);
+  }
+  std::vector<EpisodeData> same = orig;
+  RelabelLead(&same, 0);
+  CHECK(same[0].actions == orig[0].actions);
+  CommonConfig c;
+  const ActionRange r = ComputeActionRange(orig, c);
+  const auto& b = robot::Bounds();
+  for (int k = 0; k < kActionDim; ++k) {
+    CHECK(r.lo[k] >= b.lo[k]);
+    CHECK(r.hi[k] <= b.hi[k]);
+    CHECK(r.hi[k] > r.lo[k]);
+    for (const auto& ep : orig)
+      for (int64_t t = 0; t < ep.n; ++t) {
+        REQUIRE(ep.actions[t * kActionDim + k] >= r.lo[k]);
+        REQUIRE(ep.actions[t * kActionDim + k] <= r.hi[k]);
+      }
+  }
+  c.data_range = 0;
+  const ActionRange whole = ComputeActionRange(orig, c);
+  for (int k = 0; k < kActionDim; ++k) CHECK((whole.lo[k] == b.lo[k] && whole.hi[k] == b.hi[k]));
 }

@@ -195,14 +195,14 @@ TEST_CASE("Action frames: absolute and relative targets round-trip through the b
     }
     const torch::Tensor at = torch::from_blob(a.data(), {n, kActionDim}).clone();
     const torch::Tensor st = torch::from_blob(s.data(), {n, kStateDim}).clone();
-    const torch::Tensor x = QuantizeToBins(NormalizeActions(at, st, c), c.bins).contiguous();
+    const torch::Tensor x = QuantizeToBins(NormalizeActions(at, st, c, ComputeActionRange({}, c)), c.bins).contiguous();
     REQUIRE(x.abs().max().item<float>() <= 1.0f);
     const float* xp = x.data_ptr<float>();
     double worst_pos = 0, worst_rot = 0;
     for (int i = 0; i < n; ++i) {
       double xd[kActionDim], back[kActionDim];
       for (int k = 0; k < kActionDim; ++k) xd[k] = xp[i * kActionDim + k];
-      DenormalizeAction(xd, &s[i * kStateDim], c, back);
+      DenormalizeAction(xd, &s[i * kStateDim], c, ComputeActionRange({}, c), back);
       for (int k = 0; k < kActionDim; ++k) {
         REQUIRE(back[k] >= b.lo[k]);
         REQUIRE(back[k] <= b.hi[k]);

@@ -108,7 +108,8 @@ TEST_CASE("Same seed -> identical weights, another seed -> different, and save -
   NetSpec spec;
   spec.config = ParseConfig(Method::kLmp, TinyConfig(Method::kLmp), "tiny");
   const TrainData td = LoadTrainData(d.play, Method::kLmp, ObsKind::kState);
-  spec.norm = ComputeNormalizer(td.train);
+  spec.norm = ComputeNormalizer(td.train, spec.config.common());
+  spec.range = ComputeActionRange(td.train, spec.config.common());
   Net net(spec);
   Rng init(3);
   net->Init(init);
@@ -118,7 +119,7 @@ TEST_CASE("Same seed -> identical weights, another seed -> different, and save -
   const WindowSampler ws({120}, 12, 12);
   Rng r(4);
   std::vector<Window> w = {ws.Draw(r, 12), ws.Draw(r, 12)};
-  const Batch batch = MakeBatch(td.train, w, false, spec.config.common());
+  const Batch batch = MakeBatch(td.train, w, {{0, 3}, {5, 1}}, RecogOffsets(spec, 12), false, spec);
   const torch::Tensor eps = torch::randn({2, 4}, torch::TensorOptions().dtype(torch::kFloat32));
   torch::NoGradGuard ng;
   const Losses l1 = net->Loss(batch, eps), l2 = back->Loss(batch, eps);
@@ -142,7 +143,12 @@ TEST_CASE("Trained models act as rollout::Policy objects: seeded, bounded, repla
     std::vector<robot::Action> a1, a2, a3;
     p1->Reset(goal, 42);
     p2->Reset(goal, 42);
-    for (int t = 0; t < 70; ++t) a1.push_back(p1->Act(TinyObs(t, 0.001 * t)));
+    for (int t = 0; t < 70; ++t) {
+      a1.push_back(p1->Act(TinyObs(t, 0.001 * t)));
+      // Position targets stay within max_target_m (0.1 m by default) of the observed end effector.
+      const double dx = a1.back()[0] - 0.001 * t, dy = a1.back()[1] + 0.1, dz = a1.back()[2] - 0.6;
+      REQUIRE(std::sqrt(dx * dx + dy * dy + dz * dz) <= 0.1 + 1e-9);
+    }
     for (int t = 0; t < 70; ++t) a2.push_back(p2->Act(TinyObs(t, 0.001 * t)));
     p1->Reset(goal, 43);
     for (int t = 0; t < 70; ++t) a3.push_back(p1->Act(TinyObs(t, 0.001 * t)));
@@ -180,8 +186,12 @@ TEST_CASE("Python (Debian python3-torch) computes the same action distribution a
   s[0] = 0.05f, g[0] = 0.3f, s[19] = 1.0f;
   const torch::Tensor st = torch::from_blob(s.data(), {1, 1, kStateDim}).clone();
   const torch::Tensor gt = torch::from_blob(g.data(), {1, 1, kStateDim}).clone();
-  const torch::Tensor f = net->Features(st, torch::Tensor());
-  const torch::Tensor goal = net->Goal(net->Features(gt, torch::Tensor()).select(1, 0));
+  const CommonConfig& cc = net->spec().config.common();
+  torch::Tensor sf = torch::empty({1, 1, FeatureDim(cc)}), gf = torch::empty({1, 1, FeatureDim(cc)});
+  Featurize(s.data(), cc, sf.data_ptr<float>());
+  Featurize(g.data(), cc, gf.data_ptr<float>());
+  const torch::Tensor f = net->Features(sf, torch::Tensor());
+  const torch::Tensor goal = net->Goal(net->Features(gf, torch::Tensor()).select(1, 0));
   torch::Tensor mu, lv;
   net->Propose(f.select(1, 0), goal, &mu, &lv);
   const Modl m = net->Policy(net->PolicyInput(f, goal, mu, torch::Tensor()), torch::Tensor(), nullptr);
@@ -216,4 +226,45 @@ TEST_CASE("Pixels: the conv encoder path trains and acts on images") {
   p->Reset(goal, 1);
   const robot::Action a = p->Act(with_image(TinyObs(0, 0.0)));
   for (double v : a) CHECK(std::isfinite(v));
+}
+
+TEST_CASE("Closed-loop validation during training keeps the best-validated weights as the model") {
+  Data& d = Shared();
+  const std::string cfg = (d.dir.path / "valbest.json").string();
+  test::WriteBytes(cfg, TinyConfig(Method::kGcbc));
+  TrainOptions o;
+  o.method = Method::kGcbc;
+  o.data = d.play;
+  o.steps = 30;
+  o.threads = 1;
+  o.out = (d.dir.path / "valbest").string();
+  o.config_path = cfg;
+  o.checkpoint_every = 0;
+  o.quiet = true;
+  const std::vector<double> scores = {0.2, 0.9, 0.5};
+  int calls = 0;
+  o.validate_every = 10;
+  o.validate = [&](const rollout::PolicyFactory& f, const std::string& method, int task) {
+    CHECK(method == "gcbc");
+    CHECK(task == -1);
+    // The factory gives working policies over the current weights.
+    auto p = f.Make();
+    rollout::Goal g;
+    g.has_obs = true;
+    g.obs = TinyObs(0, 0.2);
+    p->Reset(g, 1);
+    for (double v : p->Act(TinyObs(0, 0.0))) CHECK(std::isfinite(v));
+    return scores.at(static_cast<size_t>(calls++));
+  };
+  Train(o);
+  CHECK(calls == 3);
+  CHECK(test::ReadBytes(o.out + "/model.pt") == test::ReadBytes(o.out + "/best/model.pt"));
+  CHECK(test::ReadBytes(o.out + "/model.pt") != test::ReadBytes(o.out + "/last/model.pt"));
+  CHECK(test::ReadBytes(o.out + "/best/score.json").find("\"step\": 20") != std::string::npos);
+  const auto m = ReadMetricsCsv(test::ReadBytes(o.out + "/metrics.csv"));
+  std::vector<double> seen;
+  for (const auto& p : m)
+    if (std::isfinite(p.success)) seen.push_back(p.success);
+  CHECK(seen == scores);
+  LoadPolicies(o.out);  // the selected model loads
 }
