@@ -62,10 +62,11 @@ struct CommonConfig {
   double state_noise = 0.1;
   // Action labels: with label_lead = H > 0 the pose part (6) of the label of step t is the
   // end-effector pose observed at step t + H (the episode's last pose near its end), the fingers
-  // as recorded. The recorded targets trail the pose by a fraction of a bin (the servo's lag), so
-  // they carry no direction of motion; the pose H steps later leads it by centimetres, and
-  // commanding it replays the demos (docs/learning.md). 0 = the recorded actions.
-  int label_lead = 5;
+  // as recorded. The recorded targets trail the pose by a fraction of a bin (the servo's lag); the
+  // pose H steps later leads it by centimetres. Off by default: in closed loop such targets drive
+  // the arm H steps ahead of the data's pace and it cuts corners into the desk (BC on the
+  // validation split, docs/learning.md). 0 = the recorded actions.
+  int label_lead = 0;
   // Bins: with data_range = 1 the absolute action dimensions are binned over the range the
   // training actions use (plus a 10% margin, inside robot::Bounds()), not the whole workspace.
   int data_range = 1;

@@ -128,7 +128,13 @@ TEST_CASE("pg-train: corrupted or truncated checkpoints and models fail in one l
 TEST_CASE("pg-train: resume after SIGKILL continues to the same weights as an uninterrupted run") {
   Files f;
   const std::string a = (f.dir.path / "a").string(), b = (f.dir.path / "b").string();
-  const std::string args = " --method lmp --data " + f.play + " --steps 400 --checkpoint-every 25 --threads 1 --seed 9 --config " + f.cfg_lmp;
+  // With the cosine schedule and input noise on: both must continue exactly.
+  std::string cfg = test::TinyConfigJson(true);
+  cfg.replace(cfg.find("\"cosine\": 0"), 11, "\"cosine\": 1");
+  cfg.replace(cfg.find("\"state_noise\": 0.0"), 18, "\"state_noise\": 0.1");
+  const std::string cfg_path = (f.dir.path / "resume.json").string();
+  test::WriteBytes(cfg_path, cfg);
+  const std::string args = " --method lmp --data " + f.play + " --steps 400 --checkpoint-every 25 --threads 1 --seed 9 --config " + cfg_path;
   REQUIRE(test::Run(kExe + args + " --out " + a).exit_code == 0);
   const pid_t pid = fork();
   if (pid == 0) {
@@ -162,7 +168,14 @@ TEST_CASE("pg-train: resume after SIGKILL continues to the same weights as an un
   auto strip = [](const std::string& csv) {
     std::string o, line;
     std::istringstream in(csv);
-    while (std::getline(in, line)) o += line.substr(0, line.rfind(',')) + "\n";
+    while (std::getline(in, line)) {  // drop column 7 (seconds) of step,loss,nll,kl,val_loss,lr,seconds,val_success
+      std::vector<std::string> f;
+      std::stringstream ls(line);
+      for (std::string x; std::getline(ls, x, ',');) f.push_back(x);
+      for (size_t i = 0; i < f.size(); ++i)
+        if (i != 6) o += f[i] + ",";
+      o += "\n";
+    }
     return o;
   };
   CHECK(strip(test::ReadBytes(b + "/metrics.csv")) == strip(test::ReadBytes(a + "/metrics.csv")));

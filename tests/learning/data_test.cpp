@@ -136,7 +136,7 @@ TEST_CASE("Features: rotation-matrix columns are the rotation, continuous across
   REQUIRE(FeatureDim(c) == 28);
   auto feats = [&](double r, double p, double y) {
     float s[kStateDim] = {};
-    s[0] = 0.1f, s[1] = -0.2f, s[2] = 0.7f, s[6] = 0.03f, s[7] = 0.03f;
+    s[0] = 0.1f, s[1] = -0.2f, s[2] = 0.7f, s[6] = 0.03f, s[7] = 0.03f, s[8] = 0.25f;
     s[3] = static_cast<float>(r), s[4] = static_cast<float>(p), s[5] = static_cast<float>(y);
     s[11] = static_cast<float>(r), s[12] = static_cast<float>(p), s[13] = static_cast<float>(y);
     s[19] = 1.0f;
@@ -150,7 +150,7 @@ TEST_CASE("Features: rotation-matrix columns are the rotation, continuous across
   CHECK(f0[4] == Approx(1));
   CHECK(f0[6] == Approx(-1));
   CHECK(f0[9] == Approx(0.03));   // fingers follow the ee rotation
-  CHECK(f0[11] == Approx(0.1f).margin(0));  // block position (state columns 8-10)
+  CHECK(f0[11] == 0.25f);  // block position (state columns 8-10)
   CHECK(f0[25] == Approx(1));    // red lamp (state 19 -> feature 25)
   // Two Euler triples of one rotation (pitch pi/2: roll and yaw trade off) give the same
   // features, though their angles differ by a radian.

@@ -117,7 +117,8 @@ inline void WriteTinyExpert(const std::string& path, int tasks = 3, int per_task
 // A tiny model config (seconds to train); `lmp` adds the plan keys.
 inline std::string TinyConfigJson(bool lmp) {
   std::string s = R"({"kappa_low": 8, "kappa_high": 16, "batch": 16, "policy_hidden": 32, "policy_layers": 1,
-    "mixtures": 3, "lr": 0.003, "log_every": 10, "val_every": 50, "val_batches": 1, "image_embed": 8)";
+    "mixtures": 3, "lr": 0.003, "log_every": 10, "val_every": 50, "val_batches": 1, "image_embed": 8,
+    "cosine": 0, "state_noise": 0.0, "policy_frames": 7)";
   if (lmp) s += R"(, "z_dim": 4, "encoder_hidden": 16, "prior_hidden": 32, "prior_layers": 1)";
   return s + "}";
 }

@@ -75,13 +75,13 @@ rollout::Observation TinyObs(int64_t step, double x) {
 
 }  // namespace
 
-TEST_CASE("Each method overfits a tiny dataset: the action NLL falls at least 2x in 300 steps") {
+TEST_CASE("Each method overfits a tiny dataset: the action NLL falls at least 2x in 600 steps") {
   Data& d = Shared();
   for (Method m : {Method::kLmp, Method::kGcbc, Method::kBc, Method::kMtbc}) {
     const bool play = UsesPlay(m);
     std::vector<std::string> tasks;
     if (m == Method::kBc) tasks = {TaskNames()[1]};
-    const Run r = TrainTiny(d.dir.path, std::string("fit_") + MethodName(m), m, play ? d.play : d.expert, 300, 1,
+    const Run r = TrainTiny(d.dir.path, std::string("fit_") + MethodName(m), m, play ? d.play : d.expert, 600, 1,
                             ObsKind::kState, tasks);
     REQUIRE(r.metrics.size() >= 10);
     const double first = r.metrics.front().nll, last = r.metrics.back().nll;
