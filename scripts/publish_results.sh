@@ -11,6 +11,7 @@ run=$1; dst=$2
 [ -f "$run/main_job.json" ] || { echo "publish_results.sh: error: $run/main_job.json: not a main-job run directory" >&2; exit 2; }
 mkdir -p "$dst/curves"
 cp "$run/main_job.json" "$dst/"
+[ -f "$run/stage_times.md" ] && cp "$run/stage_times.md" "$dst/"
 [ -f "$run/main_job.log" ] && tr '\r' '\n' < "$run/main_job.log" | grep -a -v -E '^ *\[ *[0-9]+s\] |rollouts \(|demos \(|steps \(|frames \(' > "$dst/main_job.log" || true
 for d in "$run"/models/* "$run"/ablation/lmp_* "$run"/ablation/gcbc_*; do
   [ -d "$d" ] || continue
@@ -18,8 +19,13 @@ for d in "$run"/models/* "$run"/ablation/lmp_* "$run"/ablation/gcbc_*; do
   cp "$d/config.json" "$dst/curves/${name}_config.json"
   if [ -f "$d/curve.png" ]; then
     cp "$d/curve.png" "$dst/curves/$name.png"
-  else  # bc: one curve per task; keep one as an example
+    cp "$d/metrics.csv" "$dst/curves/${name}_metrics.csv"
+    [ -f "$d/best/score.json" ] && cp "$d/best/score.json" "$dst/curves/${name}_best.json"
+  else  # bc: one curve per task; keep one as an example, and every task's best validation
     for t in push_red; do [ -f "$d/$t/curve.png" ] && cp "$d/$t/curve.png" "$dst/curves/${name}_$t.png"; done
+    for t in "$d"/*/; do
+      [ -f "$t/best/score.json" ] && printf '%s %s\n' "$(basename "$t")" "$(tr -d ' \n' < "$t/best/score.json")"
+    done > "$dst/curves/${name}_best.txt"
   fi
 done
 copy_eval() {  # src dst
