@@ -27,7 +27,7 @@ namespace {
 
 int TrainMain(int argc, char** argv) {
   learning::TrainOptions o;
-  o.steps = 3000;  // the default LMP config on 180 min of play: ~30 min on this 2-core machine (docs/learning.md)
+  o.steps = 15000;  // the main job's play-method length: LMP ~10 min on one thread here (docs/learning.md)
   std::string method = "lmp", obs = "state", tasks;
   bool print_config = false, paper = false;
   CLI::App app{

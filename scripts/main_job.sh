@@ -23,7 +23,7 @@ while [ $# -gt 0 ]; do
     --full) full=1 ;;
     --out) out="$2"; shift ;;
     --threads) threads="$2"; shift ;;
-    -h|--help) sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "main_job.sh: error: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift
