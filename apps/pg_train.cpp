@@ -12,13 +12,13 @@
 #include "apps/cli.h"
 #include "apps/common.h"
 #include "core/error.h"
+#include "core/files.h"
 #include "learning/config.h"
 #include "learning/train.h"
 #include "eval/validate.h"
 #include "scene/model.h"
 
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
 
@@ -87,11 +87,11 @@ int TrainMain(int argc, char** argv) {
     if (o.data.empty()) Fail("--data", "a dataset is required");
     if (o.out.empty()) Fail("--out", "a run directory is required");
   }
-  // Closed-loop validation: the options of a resumed run come from its config.json.
-  if (!o.resume.empty() && val_data.empty()) {
-    std::ifstream in(o.resume + "/config.json");
+  // Closed-loop validation: the options of a resumed run come from its config.json (a missing one
+  // is reported by learning::Train, naming it).
+  if (!o.resume.empty() && val_data.empty() && std::filesystem::exists(o.resume + "/config.json")) {
     try {
-      const auto j = nlohmann::json::parse(in);
+      const auto j = nlohmann::json::parse(ReadFileText(o.resume + "/config.json"));
       if (j.contains("validation") && !j["validation"].is_null()) {
         const auto& v = j["validation"];
         val_data = v.at("data").get<std::string>();

@@ -334,8 +334,7 @@ Batch MakeBatch(const std::vector<EpisodeData>& eps, const std::vector<Window>& 
     tasks[i] = e.task;
   }
   b.actions = NormalizeActions(acts, raw, c, spec.range);
-  const bool play = UsesPlay(spec.method());
-  if (play || spec.method() == Method::kLmp) {
+  if (UsesPlay(spec.method())) {
     std::vector<std::vector<int>> first(B, std::vector<int>{0}), last(B);
     for (int64_t i = 0; i < B; ++i) last[i] = {ws[i].length - 1};
     b.start = Gather(eps, ws, first, c, &b.start_images);

@@ -185,7 +185,6 @@ struct Job {
   uint64_t seed = 0;
 };
 
-// Trains one model into job.dir, continuing from job.dir/checkpoint.pt when it exists.
 // The learning rate at (1-based) step `step` of `steps`: constant, or cosine from lr to lr_final.
 double LrAt(const CommonConfig& c, int64_t step, int64_t steps) {
   if (!c.cosine || steps <= 1) return c.lr;
@@ -205,11 +204,10 @@ double ReadBestScore(const std::string& dir) {
   }
 }
 
+// Trains one model into job.dir, continuing from job.dir/checkpoint.pt when it exists.
 void TrainOne(const Job& job, const AnyConfig& config, ObsKind obs, const TrainData& td,
-              std::vector<EpisodeData> train, std::vector<EpisodeData> val, int64_t steps,
+              const std::vector<EpisodeData>& train, const std::vector<EpisodeData>& val, int64_t steps,
               int64_t checkpoint_every, bool quiet, const TrainOptions& opts) {
-  RelabelLead(&train, config.common().label_lead);
-  RelabelLead(&val, config.common().label_lead);
   if (fs::exists(job.dir + "/model.pt") && fs::exists(job.dir + "/model.json")) {
     LoadModel(job.dir);  // finished earlier: check it is intact
     return;
@@ -393,7 +391,9 @@ void Train(const TrainOptions& in) {
     Fail("--tasks", "only for --method bc");
   }
   torch::set_num_threads(o.threads);
-  const TrainData td = LoadTrainData(o.data, o.method, o.obs);
+  TrainData td = LoadTrainData(o.data, o.method, o.obs);
+  RelabelLead(&td.train, r.config.common().label_lead);  // once, before any per-task split
+  RelabelLead(&td.val, r.config.common().label_lead);
   if (o.method == Method::kBc)
     for (int t : tasks) {
       bool any = false;
