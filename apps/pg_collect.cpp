@@ -285,7 +285,7 @@ int CollectMain(int argc, char** argv) {
   Common c;
   auto common = [&](CLI::App* sub) {
     sub->add_option("--out", c.out, "Output HDF5 file")->required();
-    sub->add_option("--seed", c.seed, "Seed of everything random")->capture_default_str();
+    sub->add_option("--seed", c.seed, "Seed of everything random")->capture_default_str()->check(apps::Seed());
     sub->add_option("--threads", c.threads, "Worker threads (the output does not depend on it)")
         ->capture_default_str()->check(apps::Int(1, 256));
     sub->add_option("--scene", c.scene, "Scene file")->capture_default_str();

@@ -106,11 +106,11 @@ int CoverageMain(int argc, char** argv) {
   app.add_option("--out", out, "Output directory (created if missing; required unless --tasks)");
   app.add_flag("--tasks", task_events, "Count task events per dataset instead of interaction-space cells");
   app.add_option("--window", opt.max_window_steps, "--tasks: longest window in control steps")
-      ->capture_default_str()->check(CLI::Range(1, 100000));
+      ->capture_default_str()->check(apps::Int(1, 100000));
   app.add_option("--stride", opt.start_stride, "--tasks: control steps between window starts")
-      ->capture_default_str()->check(CLI::Range(1, 100000));
+      ->capture_default_str()->check(apps::Int(1, 100000));
   app.add_option("--merge", opt.merge_gap_steps, "--tasks: hits at most this many steps apart are one event")
-      ->capture_default_str()->check(CLI::Range(0, 100000));
+      ->capture_default_str()->check(apps::Int(0, 100000));
   app.add_option("--minutes", minutes, "Truncate every dataset at this much collection time (0 = no limit)")
       ->capture_default_str()->check(apps::Num(0, 1e7));
   app.add_option("--every", every, "Seconds of collection time between CSV rows / plot points")

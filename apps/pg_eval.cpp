@@ -276,26 +276,28 @@ int EvalMain(int argc, char** argv) {
   app.add_option("--split", o.split, "Split of the expert set: test (report) or val (tune)")->capture_default_str();
   app.add_option("--out", o.out, "Output directory")->required();
   app.add_option("--threads", o.eval.threads, "Worker threads (results do not depend on it)")->capture_default_str()
-      ->check(CLI::Range(1, 256));
-  app.add_option("--seed", o.eval.seed, "Evaluation seed (perturbations, stochastic policies)")->capture_default_str();
+      ->check(apps::Threads());
+  app.add_option("--seed", o.eval.seed, "Evaluation seed (perturbations, stochastic policies)")->capture_default_str()
+      ->check(apps::Seed());
   app.add_option("--horizon", o.eval.horizon, "Control steps per rollout (30 Hz)")->capture_default_str()
-      ->check(CLI::Range(int64_t{1}, int64_t{100000}));
+      ->check(apps::Int(1, 100000));
   app.add_option("--levels", o.levels, "Perturbation levels in m (default: 0 for pg-eval; 0 to --max-perturb in "
-                 "steps of --step for pg-robustness)");
+                 "steps of --step for pg-robustness)")->check(apps::Num(0.0, 1.0));
   app.add_option("--max-perturb", o.max_perturb, "Largest perturbation level (m)")->capture_default_str()
-      ->check(CLI::Range(0.0, 1.0));
-  app.add_option("--step", o.step, "Level spacing with --max-perturb (m)")->capture_default_str()->check(CLI::Range(0.001, 1.0));
+      ->check(apps::Num(0.0, 1.0));
+  app.add_option("--step", o.step, "Level spacing with --max-perturb (m)")->capture_default_str()->check(apps::Num(0.001, 1.0));
   app.add_option("--shard", o.shard, "K/N: run only jobs with index % N == K and write their records (merge with "
                  "--merge)");
   app.add_option("--merge", o.merge, "Combine the records of shard directories into one result (no rollouts run)");
   app.add_option("--video", o.video, "Record the first K rollouts per task and model as MP4 (live view | goal) plus "
-                 "a contact sheet per model, in OUT/videos")->capture_default_str()->check(CLI::Range(0, 1000));
-  app.add_option("--video-size", o.video_size, "Video image size")->capture_default_str()->check(CLI::Range(16, 1024));
-  app.add_option("--job", o.job, "Re-run one rollout (its job index in records.csv) and print its record");
+                 "a contact sheet per model, in OUT/videos")->capture_default_str()->check(apps::Int(0, 1000));
+  app.add_option("--video-size", o.video_size, "Video image size")->capture_default_str()->check(apps::Int(16, 1024));
+  app.add_option("--job", o.job, "Re-run one rollout (its job index in records.csv) and print its record")
+      ->check(apps::Int(0, 1e15));
   app.add_flag("--stop-on-success", o.eval.stop_on_success, "End a rollout at its first success (faster; success at "
                "the end is then not measured)");
   app.add_option("--sample-noise", o.sample_noise, "Learned policies: scale of the logistic noise of a sampled action "
-                 "(0 = the drawn component's mean; default: the model's sample_noise)")->check(CLI::Range(0.0, 10.0));
+                 "(0 = the drawn component's mean; default: the model's sample_noise)")->check(apps::Num(0.0, 10.0));
   app.add_flag("--action-mode", o.action_mode, "Learned policies act with the mode of their action distribution "
                "instead of a sample");
   app.add_flag("--plan-mean", o.plan_mean, "Play-LMP uses the proposal's mean plan instead of a sample");
@@ -314,17 +316,23 @@ int EvalMain(int argc, char** argv) {
   }
   for (double l : o.eval.levels)
     if (!std::isfinite(l) || l < 0 || l > 1) Fail("--levels", "each level must be a finite distance in [0, 1] m");
+  // The same level twice would count its rollouts twice (and narrow the interval).
+  for (size_t i = 0; i < o.eval.levels.size(); ++i)
+    for (size_t k = 0; k < i; ++k)
+      if (o.eval.levels[i] == o.eval.levels[k])
+        Fail("--levels", "level " + Num(o.eval.levels[i]) + " is given twice (levels must be distinct)");
+  if (o.eval.levels.empty()) Fail("--levels", "no perturbation level");
   if (!o.shard.empty()) {
+    // K/N in decimal, nothing else ("1/2/3", "1.5/2", "0x1/2" and "1/2abc" are refused).
     const size_t slash = o.shard.find('/');
-    try {
-      if (slash == std::string::npos) throw std::invalid_argument("");
-      o.eval.shard = std::stoi(o.shard.substr(0, slash));
-      o.eval.shards = std::stoi(o.shard.substr(slash + 1));
-    } catch (const std::exception&) {
-      Fail("--shard", "expected K/N, got '" + o.shard + "'");
-    }
+    const std::string k = slash == std::string::npos ? "" : o.shard.substr(0, slash);
+    const std::string n = slash == std::string::npos ? "" : o.shard.substr(slash + 1);
+    if (!apps::IsDecimalInteger(k, false) || !apps::IsDecimalInteger(n, false) || k.size() > 6 || n.size() > 6)
+      Fail("--shard", "expected K/N (decimal, 0 <= K < N <= 999999), got '" + Cite(o.shard) + "'");
+    o.eval.shard = std::stoi(k);
+    o.eval.shards = std::stoi(n);
     if (o.eval.shards < 1 || o.eval.shard < 0 || o.eval.shard >= o.eval.shards)
-      Fail("--shard", "expected K/N with 0 <= K < N, got '" + o.shard + "'");
+      Fail("--shard", "expected K/N with 0 <= K < N, got '" + Cite(o.shard) + "'");
   }
   fs::create_directories(o.out);
 

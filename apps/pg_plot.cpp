@@ -1,7 +1,9 @@
 // pg-plot: the paper's figures that combine several runs.
 //   pg-plot latent   --model LMP_DIR --play play.h5 --tasks expert.h5 --out DIR   (Fig. 6)
 //   pg-plot ablation --eval 30=DIR 60=DIR ... --out FILE.png                      (Fig. 5)
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -47,30 +49,75 @@ int Latent(const std::string& model, const std::string& play, const std::string&
   return 0;
 }
 
+// A finite number written as a number ("1e3", "0.5"), nothing after it; else nullopt-like false.
+bool ParseNumber(const std::string& text, double* v) {
+  if (text.empty() || text.find_first_of("xX \t\r\n") != std::string::npos) return false;
+  char* end = nullptr;
+  *v = std::strtod(text.c_str(), &end);
+  return end == text.c_str() + text.size() && std::isfinite(*v);
+}
+
 // summary.csv rows at perturbation 0: method label -> success. `labels`: only methods trained with
-// those labels ("unlabeled" = play, "labeled" = expert demos); empty = all.
+// those labels ("unlabeled" = play, "labeled" = expert demos); empty = all. The whole file is
+// checked (header, every row's column count and numbers, the final newline): a truncated or edited
+// file is refused naming the line, not drawn.
 std::map<std::string, double> ReadSummary(const std::string& dir, const std::string& labels = "") {
+  const std::string path = dir + "/summary.csv";
+  const std::string text = ReadText(path);
+  const std::string header = text.substr(0, text.find('\n'));
+  if (header.rfind("method,label,labels,input,perturb_m,models,rollouts,success,", 0) != 0)
+    Fail(path + ":1", "not a pg-eval summary.csv (header '" + Cite(header) + "')");
+  size_t columns = 1;
+  for (char c : header) columns += c == ',';
+  if (text.empty() || text.back() != '\n') Fail(path, "truncated (no newline at the end of the last row)");
   std::map<std::string, double> out;
-  std::istringstream in(ReadText(dir + "/summary.csv"));
+  std::istringstream in(text);
   std::string line;
   std::getline(in, line);
+  int n = 1, rows = 0;
   while (std::getline(in, line)) {
+    ++n;
+    const std::string at = path + ":" + std::to_string(n);
     std::vector<std::string> f;
     std::stringstream ss(line);
     for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
-    if (f.size() < 8) Fail(dir + "/summary.csv", "malformed row");
-    if (std::stod(f[4]) == 0 && (labels.empty() || f[2] == labels)) out[f[1]] = std::stod(f[7]);
+    if (!line.empty() && line.back() == ',') f.push_back("");
+    if (f.size() != columns)
+      Fail(at, "expected " + std::to_string(columns) + " columns, got " + std::to_string(f.size()) + " (truncated?)");
+    double level = 0, success = 0;
+    if (!ParseNumber(f[4], &level) || level < 0) Fail(at, "column perturb_m: '" + Cite(f[4]) + "' is not a level in m");
+    if (!ParseNumber(f[7], &success) || success < 0 || success > 1)
+      Fail(at, "column success: '" + Cite(f[7]) + "' is not a success rate in [0, 1]");
+    if (f[2] != "unlabeled" && f[2] != "labeled" && f[2] != "none")
+      Fail(at, "column labels: '" + Cite(f[2]) + "' is not unlabeled, labeled or none");
+    ++rows;
+    if (level == 0 && (labels.empty() || f[2] == labels)) {
+      if (out.count(f[1])) Fail(at, "method '" + Cite(f[1]) + "' appears twice at perturbation 0");
+      out[f[1]] = success;
+    }
   }
+  if (rows == 0) Fail(path, "no rows (truncated?)");
   return out;
 }
 
 int Ablation(const std::vector<std::string>& evals, const std::vector<std::string>& experts, const std::string& out) {
   std::map<std::string, std::vector<std::pair<double, double>>> pts;
+  std::map<double, std::string> seen;
   for (const auto& e : evals) {
     const size_t eq = e.find('=');
-    if (eq == std::string::npos) Fail("--eval", "expected MINUTES=DIR, got '" + e + "'");
-    const double minutes = std::stod(e.substr(0, eq));
-    for (const auto& [label, v] : ReadSummary(e.substr(eq + 1), "unlabeled")) pts[label].push_back({minutes, v});
+    if (eq == std::string::npos) Fail("--eval", "expected MINUTES=DIR, got '" + Cite(e) + "'");
+    double minutes = 0;
+    if (!ParseNumber(e.substr(0, eq), &minutes) || minutes <= 0 || minutes > 1e6)
+      Fail("--eval", "'" + Cite(e) + "': MINUTES must be a finite number of minutes in (0, 1000000]");
+    if (seen.count(minutes))
+      Fail("--eval", "'" + Cite(e) + "': " + Cite(e.substr(0, eq)) + " minutes is given twice (also by '" +
+                         Cite(seen[minutes]) + "')");
+    seen[minutes] = e;
+    const auto play = ReadSummary(e.substr(eq + 1), "unlabeled");
+    if (play.empty())
+      Fail(e.substr(eq + 1) + "/summary.csv", "no play-trained method (labels 'unlabeled') at perturbation 0: not an "
+                                              "evaluation of Play-LMP / Play-GCBC models");
+    for (const auto& [label, v] : play) pts[label].push_back({minutes, v});
   }
   std::map<std::string, double> lines;
   for (const auto& d : experts)
@@ -93,8 +140,8 @@ int PlotMain(int argc, char** argv) {
   latent->add_option("--model", model, "Play-LMP run directory (pg-train --method lmp)")->required();
   latent->add_option("--play", play, "Play dataset the windows are drawn from")->required();
   latent->add_option("--tasks", expert, "Expert set whose validation demos are embedded")->required();
-  latent->add_option("--windows", windows, "Random play windows")->capture_default_str()->check(CLI::Range(1, 20000));
-  latent->add_option("--seed", seed, "Seed of the windows and of t-SNE")->capture_default_str();
+  latent->add_option("--windows", windows, "Random play windows")->capture_default_str()->check(apps::Int(1, 20000));
+  latent->add_option("--seed", seed, "Seed of the windows and of t-SNE")->capture_default_str()->check(apps::Seed());
   latent->add_option("--out", out, "Output directory")->required();
   std::vector<std::string> evals, experts;
   std::string png;

@@ -136,7 +136,7 @@ int SimMain(int argc, char** argv) {
                                  "(ee x y z, roll pitch yaw, finger left right); '#' lines ignored");
   auto* script = app.add_option("--script", opt.script, "Built-in script: tour, door, drawer, buttons, grasp");
   actions->excludes(script);
-  app.add_option("--seed", opt.seed, "Seed of the initial-state randomness")->capture_default_str();
+  app.add_option("--seed", opt.seed, "Seed of the initial-state randomness")->capture_default_str()->check(apps::Seed());
   app.add_option("--perturb-ee", opt.perturb_ee, "Move the initial end effector by this many metres in a "
                  "seeded random direction")->capture_default_str()->check(apps::Num(0.0, 1.0));
   app.add_option("--steps", opt.steps, "Run at most this many control steps (default: all)")->check(apps::Int(0, 1e9));

@@ -13,6 +13,7 @@
 #include "apps/common.h"
 #include "core/error.h"
 #include "core/files.h"
+#include "core/limits.h"
 #include "learning/config.h"
 #include "learning/train.h"
 #include "eval/validate.h"
@@ -42,15 +43,16 @@ int TrainMain(int argc, char** argv) {
   app.add_option("--method", method, "lmp | gcbc | bc | mtbc")->capture_default_str();
   app.add_option("--data", o.data, "Dataset (.h5): play for lmp/gcbc, expert for bc/mtbc");
   app.add_option("--obs", obs, "state | rgb (images from obs/rgb, see pg-render)")->capture_default_str();
-  app.add_option("--steps", o.steps, "Training steps (per task for bc)")->capture_default_str();
-  app.add_option("--seed", o.seed, "Seed of initialisation, windows and noise")->capture_default_str();
+  app.add_option("--steps", o.steps, "Training steps (per task for bc)")->capture_default_str()
+      ->check(apps::Int(1, kMaxTrainSteps));
+  app.add_option("--seed", o.seed, "Seed of initialisation, windows and noise")->capture_default_str()->check(apps::Seed());
   app.add_option("--threads", o.threads, "Torch intra-op threads (results are reproducible per thread count)")
-      ->capture_default_str();
+      ->capture_default_str()->check(apps::Threads());
   app.add_option("--out", o.out, "Run directory (must not exist or be empty)");
   app.add_option("--config", o.config_path, "JSON file of the method's config keys");
   app.add_option("--resume", o.resume, "Continue the run in this directory (all settings from its config.json)");
   app.add_option("--checkpoint-every", o.checkpoint_every, "Steps between checkpoints (0 = only at the end)")
-      ->capture_default_str();
+      ->capture_default_str()->check(apps::Int(0, kMaxTrainSteps));
   app.add_option("--tasks", tasks, "bc: comma-separated task names (default: all 18)");
   std::string val_data, val_split = "val";
   int64_t val_every = 0, val_horizon = 300;
@@ -61,11 +63,11 @@ int TrainMain(int argc, char** argv) {
   app.add_option("--val-split", val_split, "Split of --val-data (never test: tune on val)")->capture_default_str()
       ->check(CLI::IsMember({"val", "train"}));
   app.add_option("--val-every", val_every, "Steps between closed-loop validations (0 = only at the end)")
-      ->capture_default_str()->check(CLI::Range(int64_t{0}, int64_t{100000000}));
+      ->capture_default_str()->check(apps::Int(0, 100000000));
   app.add_option("--val-per-task", val_per_task, "Instances per task (0 = all of the split)")->capture_default_str()
-      ->check(CLI::Range(0, 100000));
+      ->check(apps::Int(0, 100000));
   app.add_option("--val-horizon", val_horizon, "Rollout horizon of validation, control steps")->capture_default_str()
-      ->check(CLI::Range(int64_t{1}, int64_t{100000}));
+      ->check(apps::Int(1, 100000));
   app.add_flag("--print-config", print_config, "Print the method's default config JSON and exit");
   app.add_flag("--paper", paper, "With --print-config: the paper-scale config instead");
   try {
@@ -73,6 +75,15 @@ int TrainMain(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return apps::ParseExit(app, e, "pg-train");
   }
+  // A resumed run keeps every setting of DIR/config.json: an option that would change one is refused,
+  // not silently ignored.
+  if (!o.resume.empty())
+    for (const char* name : {"--method", "--data", "--obs", "--steps", "--seed", "--threads", "--out", "--config",
+                             "--checkpoint-every", "--tasks", "--val-data", "--val-split", "--val-every",
+                             "--val-per-task", "--val-horizon", "--print-config", "--paper"})
+      if (app.count(name) > 0)
+        Fail(name, std::string("cannot be used with --resume (the run continues with the settings in ") + o.resume +
+                       "/config.json)");
   o.method = learning::MethodFromName(method, "--method");
   o.obs = learning::ObsFromName(obs, "--obs");
   if (print_config) {

@@ -18,6 +18,7 @@
 #include "core/error.h"
 #include "core/files.h"
 #include "core/hash.h"
+#include "core/limits.h"
 #include "learning/curve.h"
 #include "learning/data.h"
 #include "learning/model_io.h"
@@ -333,19 +334,35 @@ struct Resolved {
   AnyConfig config;
 };
 
+// A whole number of a run's config.json in [lo, hi] (the ranges of pg-train's options): a hand-edited
+// "steps": -10 or "threads": 100000 is refused naming the file and the key, as the option would be.
+int64_t RunInt(const nlohmann::json& j, const std::string& key, int64_t lo, int64_t hi, const std::string& p) {
+  if (!j.contains(key)) Fail(p, "key '" + key + "': missing");
+  const auto& v = j.at(key);
+  if (!v.is_number_integer()) Fail(p, "key '" + key + "': expected a whole number, got " + Cite(v.dump()));
+  const bool ok = v.is_number_unsigned() ? v.get<uint64_t>() <= static_cast<uint64_t>(hi)
+                                         : v.get<int64_t>() >= lo && v.get<int64_t>() <= hi;
+  if (!ok || (v.is_number_unsigned() && lo > 0 && v.get<uint64_t>() < static_cast<uint64_t>(lo)))
+    Fail(p, "key '" + key + "': " + v.dump() + " is out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return v.get<int64_t>();
+}
+
 Resolved ReadRunConfig(const std::string& dir) {
   const std::string p = dir + "/config.json";
   const std::vector<char> b = ReadBytes(p);
   Resolved r;
   try {
     const auto j = nlohmann::json::parse(std::string(b.begin(), b.end()));
+    if (!j.is_object()) Fail(p, "not a pg-train run config (expected a JSON object)");
     r.o.method = MethodFromName(j.at("method").get<std::string>(), p + ": key 'method'");
     r.o.obs = ObsFromName(j.at("obs").get<std::string>(), p + ": key 'obs'");
     r.o.data = j.at("data").get<std::string>();
-    r.o.steps = j.at("steps").get<int64_t>();
+    r.o.steps = RunInt(j, "steps", 1, kMaxTrainSteps, p);
+    if (!j.contains("seed") || !j.at("seed").is_number_unsigned())
+      Fail(p, "key 'seed': expected a whole number in [0, 18446744073709551615]");
     r.o.seed = j.at("seed").get<uint64_t>();
-    r.o.threads = j.at("threads").get<int>();
-    r.o.checkpoint_every = j.at("checkpoint_every").get<int64_t>();
+    r.o.threads = static_cast<int>(RunInt(j, "threads", 1, MaxThreads(), p));
+    r.o.checkpoint_every = RunInt(j, "checkpoint_every", 0, kMaxTrainSteps, p);
     r.o.tasks = j.at("tasks").get<std::vector<std::string>>();
     r.config = ParseConfig(r.o.method, j.at("config").dump(), p + ": config");
     const std::string hash = j.at("dataset_hash").get<std::string>();
@@ -375,8 +392,11 @@ void Train(const TrainOptions& in) {
     if (in.out.empty()) Fail("--out", "a run directory is required");
     if (fs::exists(in.out) && !(fs::is_directory(in.out) && fs::is_empty(in.out)))
       Fail(in.out, "already exists and is not empty (use --resume " + in.out + " to continue it)");
-    if (in.steps < 1) Fail("--steps", "must be >= 1");
-    if (in.threads < 1) Fail("--threads", "must be >= 1");
+    if (in.steps < 1 || in.steps > kMaxTrainSteps) Fail("--steps", "must be in [1, " + std::to_string(kMaxTrainSteps) + "]");
+    if (in.threads < 1 || in.threads > MaxThreads())
+      Fail("--threads", "must be in [1, " + std::to_string(MaxThreads()) + "] (4 per hardware thread)");
+    if (in.checkpoint_every < 0 || in.checkpoint_every > kMaxTrainSteps)
+      Fail("--checkpoint-every", "must be in [0, " + std::to_string(kMaxTrainSteps) + "]");
   }
   TrainOptions& o = r.o;
   std::vector<int> tasks;
@@ -384,11 +404,11 @@ void Train(const TrainOptions& in) {
     if (o.tasks.empty()) o.tasks = TaskNames();
     for (const auto& t : o.tasks) {
       const int i = TaskIndex(t);
-      if (i < 0) Fail("--tasks", "unknown task '" + t + "'");
+      if (i < 0) Fail(resume ? in.resume + "/config.json: key 'tasks'" : "--tasks", "unknown task '" + Cite(t) + "'");
       tasks.push_back(i);
     }
   } else if (!o.tasks.empty()) {
-    Fail("--tasks", "only for --method bc");
+    Fail(resume ? in.resume + "/config.json: key 'tasks'" : "--tasks", "only for --method bc");
   }
   torch::set_num_threads(o.threads);
   TrainData td = LoadTrainData(o.data, o.method, o.obs);

@@ -1,0 +1,173 @@
+// Issue 16: hardening of the learning and evaluation apps (pg-train, pg-eval, pg-robustness,
+// pg-plot) as processes. Every case: one line on stderr naming the option / file (and key or
+// line), exit code 2, nothing written where it must not be.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <sstream>
+
+#include "test_util.h"
+#include "tiny_data.h"
+
+using namespace pg;
+namespace fs = std::filesystem;
+
+namespace {
+
+int CountLines(const std::string& s) {
+  int n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+// Runs `exe args`: exit 2, one line on stderr, containing every string of `what`.
+void Refused(const std::string& exe, const std::string& args, const std::vector<std::string>& what) {
+  const auto r = test::Run(exe + " " + args);
+  INFO(exe << " " << args << "\nstderr: " << r.err);
+  CHECK(r.exit_code == 2);
+  CHECK(CountLines(r.err) == 1);
+  for (const auto& w : what) CHECK(r.err.find(w) != std::string::npos);
+}
+
+const std::string kTrain = PG_TRAIN_EXE, kEval = PG_EVAL_EXE, kRobust = PG_ROBUSTNESS_EXE, kPlot = PG_PLOT_EXE;
+
+}  // namespace
+
+TEST_CASE("issue 16: integer options are decimal only, bounded, and unsigned ones refuse a sign", "[hardening16]") {
+  test::TempDir dir;
+  const std::string out = (dir.path / "run").string();
+  const std::string base = "--method gcbc --data " + (dir.path / "none.h5").string() + " --out " + out + " ";
+  // CLI11 converts integers with base 0: "010" was 8 steps, "0x1" hex, "-1" a seed of 2^64 - 1.
+  Refused(kTrain, base + "--steps 010", {"--steps", "'010'", "decimal"});
+  Refused(kTrain, base + "--steps 0x1", {"--steps", "'0x1'"});
+  Refused(kTrain, base + "--steps 5abc", {"--steps", "'5abc'"});
+  Refused(kTrain, base + "--steps 99999999999999999999", {"--steps", "[1, 1000000000]"});
+  Refused(kTrain, base + "--steps 0", {"--steps"});
+  Refused(kTrain, base + "--seed 010", {"--seed", "'010'"});
+  Refused(kTrain, base + "--seed -1", {"--seed", "'-1'"});
+  Refused(kTrain, base + "--seed 18446744073709551616", {"--seed"});
+  Refused(kTrain, base + "--threads 010", {"--threads", "'010'"});
+  Refused(kTrain, base + "--threads 100000", {"--threads", "'100000'"});
+  Refused(kTrain, base + "--threads 0", {"--threads"});
+  Refused(kTrain, base + "--checkpoint-every -5", {"--checkpoint-every", "'-5'"});
+  Refused(kTrain, base + "--val-every 1e3", {"--val-every", "'1e3'"});
+  CHECK_FALSE(fs::exists(out));
+  // The evaluation apps: --job, --seed, --threads, --horizon; perturbation options finite.
+  const std::string ev = "--models builtin:replay --tasks " + (dir.path / "none.h5").string() + " --out " + out + " ";
+  Refused(kEval, ev + "--job -2", {"--job", "'-2'"});
+  Refused(kEval, ev + "--job 0x1", {"--job"});
+  Refused(kEval, ev + "--seed 010", {"--seed", "'010'"});
+  Refused(kEval, ev + "--seed -1", {"--seed"});
+  Refused(kEval, ev + "--threads 100000", {"--threads"});
+  Refused(kEval, ev + "--horizon 0x10", {"--horizon"});
+  Refused(kEval, ev + "--max-perturb nan", {"--max-perturb", "'nan'"});
+  Refused(kEval, ev + "--step nan", {"--step", "'nan'"});
+  Refused(kEval, ev + "--step 0x1p-4", {"--step"});
+  Refused(kRobust, ev + "--max-perturb inf", {"--max-perturb"});
+  Refused(kEval, ev + "--levels 0 nan", {"--levels", "'nan'"});
+  Refused(kEval, ev + "--levels 0 -0.1", {"--levels"});
+  Refused(kEval, ev + "--levels 0 0", {"--levels", "given twice"});
+  Refused(kRobust, ev + "--levels 0.1 0.2 0.1", {"--levels", "given twice"});
+  Refused(kPlot, "latent --model m --play p --tasks t --out o --seed -1", {"--seed"});
+  Refused(kPlot, "latent --model m --play p --tasks t --out o --windows 010", {"--windows"});
+  CHECK_FALSE(fs::exists(out));
+}
+
+TEST_CASE("issue 16: --shard K/N is strict", "[hardening16]") {
+  test::TempDir dir;
+  const std::string ev =
+      "--models builtin:replay --tasks " + (dir.path / "none.h5").string() + " --out " + (dir.path / "o").string();
+  for (const char* bad : {"1/2/3", "1.5/2", "1/2abc", "0x1/2", "-1/2", "1/0", "2/2", "/2", "1/", "01/2", "1 /2", "1"}) {
+    INFO(bad);
+    Refused(kEval, ev + " --shard '" + bad + "'", {"--shard"});
+  }
+}
+
+TEST_CASE("issue 16: pg-train --resume refuses options it cannot apply and bad values in config.json", "[hardening16]") {
+  test::TempDir dir;
+  const std::string play = (dir.path / "play.h5").string(), cfg = (dir.path / "tiny.json").string();
+  test::WriteTinyPlay(play, 4, 100);
+  test::WriteBytes(cfg, test::TinyConfigJson(false));
+  const std::string out = (dir.path / "run").string();
+  const auto ok = test::Run(kTrain + " --method gcbc --data " + play + " --steps 4 --checkpoint-every 2 --threads 1 --out " +
+                            out + " --config " + cfg);
+  INFO(ok.err);
+  REQUIRE(ok.exit_code == 0);
+  // Options that cannot apply to a resumed run: one line, not silently ignored.
+  for (const char* opt : {"--method lmp", "--steps 99", "--seed 3", "--threads 1", "--data x.h5", "--config c.json",
+                          "--checkpoint-every 7", "--out elsewhere", "--val-data e.h5"}) {
+    const std::string name = std::string(opt).substr(0, std::string(opt).find(' '));
+    Refused(kTrain, "--resume " + out + " " + opt, {name, "cannot be used with --resume"});
+  }
+  // Values read back from config.json get the options' ranges, naming the file and the key.
+  const std::string good = test::ReadBytes(out + "/config.json");
+  fs::remove(out + "/model.pt");  // unfinished: resume reads the whole config
+  auto edit = [&](const std::string& from, const std::string& to) {
+    std::string t = good;
+    const size_t at = t.find(from);
+    REQUIRE(at != std::string::npos);
+    t.replace(at, from.size(), to);
+    test::WriteBytes(out + "/config.json", t);
+  };
+  edit("\"steps\": 4", "\"steps\": -10");
+  Refused(kTrain, "--resume " + out, {out + "/config.json", "key 'steps'", "-10"});
+  edit("\"steps\": 4", "\"steps\": 99999999999");
+  Refused(kTrain, "--resume " + out, {"config.json", "key 'steps'"});
+  edit("\"threads\": 1", "\"threads\": 100000");
+  Refused(kTrain, "--resume " + out, {"config.json", "key 'threads'", "100000"});
+  edit("\"threads\": 1", "\"threads\": 0");
+  Refused(kTrain, "--resume " + out, {"config.json", "key 'threads'"});
+  edit("\"seed\": 1", "\"seed\": -1");
+  Refused(kTrain, "--resume " + out, {"config.json", "key 'seed'"});
+  edit("\"checkpoint_every\": 2", "\"checkpoint_every\": -5");
+  Refused(kTrain, "--resume " + out, {"config.json", "key 'checkpoint_every'"});
+}
+
+TEST_CASE("issue 16: pg-plot ablation refuses bad labels, damaged summaries and inputs without play methods",
+          "[hardening16]") {
+  test::TempDir dir;
+  std::string header = "method,label,labels,input,perturb_m,models,rollouts,success,ci95,ci_kind,success_end";
+  for (int i = 0; i < 18; ++i) header += ",t" + std::to_string(i);
+  auto row = [](const std::string& m, const std::string& label, const std::string& labels, const std::string& level,
+                const std::string& success) {
+    std::string r = m + "," + label + "," + labels + ",state," + level + ",1,18," + success + ",0.1,rollouts," + success;
+    for (int i = 0; i < 18; ++i) r += ",0.5";
+    return r + "\n";
+  };
+  auto write = [&](const std::string& name, const std::string& body) {
+    fs::create_directories(dir.path / name);
+    test::WriteBytes((dir.path / name / "summary.csv").string(), header + "\n" + body);
+    return (dir.path / name).string();
+  };
+  const std::string play = write("play", row("lmp", "Play-LMP", "unlabeled", "0", "0.5") +
+                                             row("gcbc", "Play-GCBC", "unlabeled", "0", "0.25"));
+  const std::string expert = write("expert", row("bc", "BC", "labeled", "0", "0.6"));
+  const std::string png = (dir.path / "a.png").string();
+  const std::string tail = " --out " + png;
+  // The good case draws.
+  const auto r = test::Run(kPlot + " ablation --eval 30=" + play + " --expert " + expert + tail);
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  REQUIRE(fs::exists(png));
+  fs::remove(png);
+  for (const std::string label : {"inf", "nan", "-5", "1e308", "0", "abc", "", "0x10"})
+    Refused(kPlot, "ablation --eval '" + label + "=" + play + "'" + tail, {"--eval", "MINUTES"});
+  Refused(kPlot, "ablation --eval 30=" + play + " 30=" + play + tail, {"--eval", "given twice"});
+  Refused(kPlot, "ablation --eval 30=" + play + " 3e1=" + play + tail, {"--eval", "given twice"});
+  // Inputs with no play-trained method.
+  Refused(kPlot, "ablation --eval 30=" + expert + tail, {expert + "/summary.csv", "no play-trained method"});
+  // Truncated and edited summaries.
+  const std::string good = test::ReadBytes(play + "/summary.csv");
+  const std::string cut = write("cut", "");
+  test::WriteBytes(cut + "/summary.csv", good.substr(0, good.size() - 30));
+  Refused(kPlot, "ablation --eval 30=" + cut + tail, {cut + "/summary.csv"});
+  test::WriteBytes(cut + "/summary.csv", header + "\n");
+  Refused(kPlot, "ablation --eval 30=" + cut + tail, {cut + "/summary.csv", "no rows"});
+  test::WriteBytes(cut + "/summary.csv", good.substr(0, good.find('\n') + 1) + row("lmp", "Play-LMP", "unlabeled", "0", "x"));
+  Refused(kPlot, "ablation --eval 30=" + cut + tail, {cut + "/summary.csv:2", "success"});
+  test::WriteBytes(cut + "/summary.csv", good.substr(0, good.find('\n') + 1) + row("lmp", "Play-LMP", "unlabeled", "0", "1.5"));
+  Refused(kPlot, "ablation --eval 30=" + cut + tail, {cut + "/summary.csv:2", "success"});
+  test::WriteBytes(cut + "/summary.csv", "garbage\n");
+  Refused(kPlot, "ablation --eval 30=" + cut + tail, {cut + "/summary.csv:1"});
+  CHECK_FALSE(fs::exists(png));
+}
