@@ -49,6 +49,7 @@ add_subdirectory(learning)  # LibTorch learner: Play-LMP, Play-GCBC, BC, Multita
 add_subdirectory(render)    # OSMesa renderer, camera, PNG / MP4
 add_subdirectory(eval)      # evaluation protocol, tables, robustness sweeps
 add_subdirectory(apps)      # the command-line programs
+add_subdirectory(python)    # the `playground` Python module (pybind11)
 
 if(PG_BUILD_TESTS)
   enable_testing()

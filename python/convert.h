@@ -1,0 +1,99 @@
+// Conversions between numpy / bytes and the libraries' arrays, shared by the binding units.
+// Bad input raises ValueError (py::value_error) with a one-line message; pg::Error from the
+// libraries reaches Python as RuntimeError with the library's message.
+#pragma once
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "rollout/policy.h"
+
+namespace pg::py_binding {
+
+namespace py = pybind11;
+using DoubleArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+// A float64 vector of exactly N elements (any array-like); ValueError naming `what` otherwise.
+template <size_t N>
+std::array<double, N> ToVector(const py::handle& x, const char* what, bool finite = true) {
+  DoubleArray a;
+  try {
+    a = DoubleArray::ensure(x);
+  } catch (...) {
+    a = DoubleArray();
+  }
+  if (!a || a.ndim() != 1 || a.shape(0) != static_cast<py::ssize_t>(N)) {
+    std::string shape = "not an array of numbers";
+    if (a) {
+      shape = "shape (";
+      for (py::ssize_t i = 0; i < a.ndim(); ++i) shape += (i ? ", " : "") + std::to_string(a.shape(i));
+      shape += a.ndim() == 1 ? ",)" : ")";
+    }
+    PyErr_Clear();
+    throw py::value_error(std::string(what) + " must have shape (" + std::to_string(N) + ",), got " + shape);
+  }
+  std::array<double, N> v;
+  for (size_t i = 0; i < N; ++i) {
+    v[i] = a.data()[i];
+    if (finite && !std::isfinite(v[i]))
+      throw py::value_error(std::string(what) + "[" + std::to_string(i) + "] is " + std::to_string(v[i]) +
+                            ": it must be finite");
+  }
+  return v;
+}
+
+inline std::vector<uint8_t> ToBytes(const py::handle& x, const char* what) {
+  if (!py::isinstance<py::bytes>(x) && !py::isinstance<py::bytearray>(x) && !py::isinstance<py::memoryview>(x))
+    throw py::value_error(std::string(what) + " must be bytes (from get_state() or a dataset keyframe)");
+  const std::string s = py::isinstance<py::bytes>(x) ? std::string(py::reinterpret_borrow<py::bytes>(x))
+                                                     : std::string(py::bytes(py::reinterpret_borrow<py::object>(x)));
+  return std::vector<uint8_t>(s.begin(), s.end());
+}
+
+inline py::bytes FromBytes(const std::vector<uint8_t>& b) {
+  return py::bytes(reinterpret_cast<const char*>(b.data()), b.size());
+}
+
+// A numpy array owning `v` (moved, no copy) with the given shape.
+template <class T>
+py::array_t<T> Owned(std::vector<T>&& v, std::vector<py::ssize_t> shape) {
+  auto* heap = new std::vector<T>(std::move(v));
+  py::capsule owner(heap, [](void* p) { delete static_cast<std::vector<T>*>(p); });
+  return py::array_t<T>(shape, heap->data(), owner);
+}
+
+// The learner's 22-d state (19 observation values, then the lamps as 0/1) and back.
+inline py::array_t<double> StateArray(const rollout::Observation& o) {
+  const auto s = rollout::StateVector(o);
+  return py::array_t<double>(rollout::kStateDim, s.data());
+}
+// From a 22-d vector: the lamps must be 0 or 1.
+inline rollout::Observation ObservationFrom(const py::handle& x, const char* what) {
+  const auto v = ToVector<rollout::kStateDim>(x, what);
+  rollout::Observation o;
+  for (int i = 0; i < robot::kObsDim; ++i) o.state[i] = v[i];
+  for (int k = 0; k < robot::kLampCount; ++k) {
+    const double l = v[robot::kObsDim + k];
+    if (l != 0 && l != 1)
+      throw py::value_error(std::string(what) + "[" + std::to_string(robot::kObsDim + k) +
+                            "] is a lamp and must be 0 or 1, got " + std::to_string(l));
+    o.lights[k] = static_cast<uint8_t>(l);
+  }
+  return o;
+}
+
+// The PolicyFactory behind a playground.Policy (TypeError for anything else).
+std::shared_ptr<rollout::PolicyFactory> FactoryOf(const py::handle& policy);
+
+void BindSim(py::module_& m);
+void BindData(py::module_& m);
+
+}  // namespace pg::py_binding

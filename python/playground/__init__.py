@@ -1,0 +1,49 @@
+"""playground: Python access to Playground's C++ core (import playground).
+
+    env = playground.make("open_drawer", seed=0)
+    obs, info = env.reset(seed=1)
+    obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
+
+Everything runs in the C++ libraries (rollout::Env, the dataset reader, the trained policies), so
+the bits are the apps': the same seed gives the same bytes, get_state()/set_state() restore
+exactly, and rollout() gives the same results for every thread count. docs/python.md has the API.
+"""
+from . import _core
+from ._core import Dataset, Policy, initial_state, load_policy
+from .env import Env, make
+from .spaces import Box
+
+__all__ = ["Box", "Dataset", "Env", "Policy", "initial_state", "load_policy", "make", "rollout", "task_names"]
+
+
+def task_names():
+    """The 18 task names, in index order (tasks::Task)."""
+    return _core.task_names()
+
+
+def rollout(states, actions=None, threads=1, *, policy=None, goals=None, seeds=None, horizon=300, task=None,
+            stop_on_success=False):
+    """Batched rollouts, like MuJoCo's rollout: rollout i restores states[i] (bytes from get_state()
+    or a dataset keyframe) exactly, then
+
+    - open loop: applies actions[i] (T_i x 8; or one N x T x 8 array), or
+    - closed loop: runs `policy` (load_policy) for `horizon` steps with goal goals[i] (22-d;
+      default: the start), reset seed seeds[i] (default i) and, with `task`, the task's checker
+      (the task is also the policy's, for BC and Multitask BC); stop_on_success ends at success.
+
+    Returns one dict per rollout, in input order: "obs" ((T_i + 1) x 22: the state before each
+    action and after the last), "state" (the final state's bytes), "state_hash"; open loop also
+    "actions_clipped", closed loop "actions" and, with a task, "success" and "first_success". Runs
+    on `threads` C++ threads with the GIL released; results are identical for every thread count."""
+    if isinstance(states, (bytes, bytearray)):
+        raise ValueError("rollout: states must be a sequence of state bytes (one per rollout)")
+    if policy is None:
+        if actions is None:
+            raise ValueError("rollout: give actions (open loop) or policy= (closed loop)")
+        return _core.rollout(list(states), list(actions), int(threads))
+    if actions is not None:
+        raise ValueError("rollout: give actions or policy=, not both")
+    task_index = None if task is None else (_core.task_index(task) if isinstance(task, str) else int(task))
+    return _core.policy_rollout(policy, list(states), None if goals is None else list(goals),
+                                None if seeds is None else [int(s) for s in seeds], int(horizon), task_index,
+                                bool(stop_on_success), int(threads))
