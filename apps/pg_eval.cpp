@@ -16,6 +16,7 @@
 #include "apps/common.h"
 #include "core/error.h"
 #include "core/hash.h"
+#include "core/json_file.h"
 #include "eval/evaluate.h"
 #include "render/env_camera.h"
 #include "render/video.h"
@@ -54,7 +55,8 @@ struct Options {
   eval::EvalOptions eval;
 };
 
-std::string ReadText(const std::string& path) { return ReadFileText(path); }
+// Text files of an evaluation (records.csv): regular files of at most 1 GiB.
+std::string ReadText(const std::string& path) { return ReadRegularFile(path, size_t{1} << 30); }
 
 std::string Num(double v) { return ExactNumber(v); }
 
@@ -70,7 +72,9 @@ std::string ModelsJson(const std::vector<eval::ModelInfo>& ms) {
 std::vector<eval::ModelInfo> ParseModelsJson(const std::string& text, const std::string& where) {
   std::vector<eval::ModelInfo> out;
   try {
-    for (const auto& e : nlohmann::json::parse(text)) {
+    const auto j = ParseJsonText(text, where);
+    if (!j.is_array()) Fail(where, "not a models.json (expected an array)");
+    for (const auto& e : j) {
       eval::ModelInfo m;
       m.dir = e.at("dir").get<std::string>();
       m.method = e.at("method").get<std::string>();
@@ -221,12 +225,7 @@ int Videos(const Options& o, const std::shared_ptr<const scene::Model>& model, c
 // A pg-train run directory: what it is (config.json) and its policies (learning::LoadPolicies).
 eval::LoadedModel LoadTrained(const std::string& dir, int threads, bool action_mode, bool plan_mean, double sample_noise) {
   const std::string path = dir + "/config.json";
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(ReadText(path));
-  } catch (const nlohmann::json::exception& e) {
-    Fail(path, std::string("not valid JSON (") + e.what() + ")");
-  }
+  const nlohmann::ordered_json j = ReadJsonFile(path);  // size and depth capped; errors name the file
   eval::LoadedModel m;
   m.info.dir = dir;
   try {
@@ -342,7 +341,7 @@ int EvalMain(int argc, char** argv) {
     std::vector<eval::ModelInfo> ms;
     std::string models_json;
     for (const auto& dir : o.merge) {
-      const std::string mj = ReadText(dir + "/models.json");
+      const std::string mj = ReadJsonText(dir + "/models.json");
       if (models_json.empty()) models_json = mj, ms = ParseModelsJson(mj, dir + "/models.json");
       else if (mj != models_json) Fail(dir + "/models.json", "a part of another evaluation (other models)");
       auto part = eval::ParseRecordsCsv(ReadText(dir + "/records.csv"), dir + "/records.csv");
@@ -353,7 +352,7 @@ int EvalMain(int argc, char** argv) {
       if (static_cast<int64_t>(i) != all[i].job)
         Fail("--merge", "the parts do not cover the jobs exactly (job " + std::to_string(i) + " is " +
                             (i < all.size() && all[i].job > static_cast<int64_t>(i) ? "missing" : "duplicated") + ")");
-    const std::string config = ReadText(o.merge[0] + "/config.json");
+    const std::string config = ReadJsonText(o.merge[0] + "/config.json");
     WriteFileAtomic(o.out + "/models.json", models_json);
     WriteFileAtomic(o.out + "/records.csv", eval::RecordsCsv(all));
     WriteFileAtomic(o.out + "/config.json", config);

@@ -14,6 +14,7 @@
 #include "apps/cli.h"
 #include "apps/common.h"
 #include "core/error.h"
+#include "core/json_file.h"
 #include "eval/evaluate.h"
 #include "eval/tsne.h"
 #include "learning/latent.h"
@@ -21,7 +22,8 @@
 namespace pg {
 namespace {
 
-std::string ReadText(const std::string& path) { return ReadFileText(path); }
+// summary.csv: a regular file of at most 64 MiB.
+std::string ReadText(const std::string& path) { return ReadRegularFile(path, size_t{64} << 20); }
 
 int Latent(const std::string& model, const std::string& play, const std::string& expert, int windows, uint64_t seed,
            const std::string& out) {

@@ -13,6 +13,7 @@
 #include "apps/common.h"
 #include "core/error.h"
 #include "core/files.h"
+#include "core/json_file.h"
 #include "core/limits.h"
 #include "learning/config.h"
 #include "learning/train.h"
@@ -102,7 +103,7 @@ int TrainMain(int argc, char** argv) {
   // is reported by learning::Train, naming it).
   if (!o.resume.empty() && val_data.empty() && std::filesystem::exists(o.resume + "/config.json")) {
     try {
-      const auto j = nlohmann::json::parse(ReadFileText(o.resume + "/config.json"));
+      const auto j = ReadJsonFile(o.resume + "/config.json");
       if (j.contains("validation") && !j["validation"].is_null()) {
         const auto& v = j["validation"];
         val_data = v.at("data").get<std::string>();

@@ -9,14 +9,15 @@
 #include "core/error.h"
 #include "core/files.h"
 #include "core/hash.h"
+#include "core/json_file.h"
 #include "robot/spaces.h"
 
 namespace pg::learning {
 
 std::vector<char> ReadBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) Fail(path, "cannot read (missing?)");
-  return std::vector<char>((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // A regular file only (a directory named model.pt is refused naming it), at most 16 GiB.
+  const std::string s = ReadRegularFile(path, size_t{16} << 30);
+  return std::vector<char>(s.begin(), s.end());
 }
 
 std::vector<char> PickleTensors(const std::vector<std::pair<std::string, torch::Tensor>>& named) {
@@ -129,9 +130,8 @@ void SaveModel(const std::string& dir, Net& net, int task) {
 
 Net LoadModel(const std::string& dir, int* task) {
   const std::string jp = dir + "/model.json", mp = dir + "/model.pt";
-  const std::vector<char> jb = ReadBytes(jp);
   std::string want;
-  NetSpec spec = SpecFromJson(std::string(jb.begin(), jb.end()), jp, task, &want);
+  NetSpec spec = SpecFromJson(ReadJsonText(jp), jp, task, &want);  // size and depth capped
   const std::vector<char> bytes = ReadBytes(mp);
   Hasher h;
   h.Bytes(bytes.data(), bytes.size());

@@ -18,6 +18,7 @@
 #include "core/error.h"
 #include "core/files.h"
 #include "core/hash.h"
+#include "core/json_file.h"
 #include "core/limits.h"
 #include "learning/curve.h"
 #include "learning/data.h"
@@ -197,9 +198,8 @@ double LrAt(const CommonConfig& c, int64_t step, int64_t steps) {
 double ReadBestScore(const std::string& dir) {
   const std::string p = dir + "/best/score.json";
   if (!fs::exists(p) || !fs::exists(dir + "/best/model.pt")) return -1;
-  const std::vector<char> b = ReadBytes(p);
   try {
-    return nlohmann::json::parse(std::string(b.begin(), b.end())).at("val_success").get<double>();
+    return ReadJsonFile(p).at("val_success").get<double>();
   } catch (const nlohmann::json::exception& e) {
     Fail(p, std::string("unreadable: ") + e.what());
   }
@@ -336,7 +336,7 @@ struct Resolved {
 
 // A whole number of a run's config.json in [lo, hi] (the ranges of pg-train's options): a hand-edited
 // "steps": -10 or "threads": 100000 is refused naming the file and the key, as the option would be.
-int64_t RunInt(const nlohmann::json& j, const std::string& key, int64_t lo, int64_t hi, const std::string& p) {
+int64_t RunInt(const nlohmann::ordered_json& j, const std::string& key, int64_t lo, int64_t hi, const std::string& p) {
   if (!j.contains(key)) Fail(p, "key '" + key + "': missing");
   const auto& v = j.at(key);
   if (!v.is_number_integer()) Fail(p, "key '" + key + "': expected a whole number, got " + Cite(v.dump()));
@@ -349,10 +349,9 @@ int64_t RunInt(const nlohmann::json& j, const std::string& key, int64_t lo, int6
 
 Resolved ReadRunConfig(const std::string& dir) {
   const std::string p = dir + "/config.json";
-  const std::vector<char> b = ReadBytes(p);
   Resolved r;
+  const auto j = ReadJsonFile(p);  // size and depth capped; errors name the file
   try {
-    const auto j = nlohmann::json::parse(std::string(b.begin(), b.end()));
     if (!j.is_object()) Fail(p, "not a pg-train run config (expected a JSON object)");
     r.o.method = MethodFromName(j.at("method").get<std::string>(), p + ": key 'method'");
     r.o.obs = ObsFromName(j.at("obs").get<std::string>(), p + ": key 'obs'");
@@ -388,7 +387,7 @@ void Train(const TrainOptions& in) {
     r.o.quiet = in.quiet;
   } else {
     r.o = in;
-    r.config = in.config_path.empty() ? DefaultConfig(in.method) : ReadConfigFile(in.method, in.config_path);
+    r.config = in.config_path.empty() ? DefaultConfig(in.method) : ParseConfig(in.method, ReadJsonText(in.config_path), in.config_path);
     if (in.out.empty()) Fail("--out", "a run directory is required");
     if (fs::exists(in.out) && !(fs::is_directory(in.out) && fs::is_empty(in.out)))
       Fail(in.out, "already exists and is not empty (use --resume " + in.out + " to continue it)");

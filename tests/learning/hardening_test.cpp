@@ -171,3 +171,46 @@ TEST_CASE("issue 16: pg-plot ablation refuses bad labels, damaged summaries and 
   Refused(kPlot, "ablation --eval 30=" + cut + tail, {cut + "/summary.csv:1"});
   CHECK_FALSE(fs::exists(png));
 }
+
+TEST_CASE("issue 16: JSON files are read with a size cap, regular files only and a nesting cap", "[hardening16]") {
+  test::TempDir dir;
+  const std::string play = (dir.path / "play.h5").string(), cfg = (dir.path / "tiny.json").string();
+  test::WriteTinyPlay(play, 4, 100);
+  test::WriteBytes(cfg, test::TinyConfigJson(false));
+  const std::string out = (dir.path / "run").string();
+  const std::string fresh = kTrain + " --method gcbc --data " + play + " --steps 4 --threads 1 --out " + out + " --config ";
+  // --config: /dev/zero (read until OOM before), a directory, 10^6 nested arrays (SIGSEGV before),
+  // a number out of double's range (named no file before).
+  Refused(fresh, "/dev/zero", {"/dev/zero", "not a regular file"});
+  Refused(fresh, dir.path.string(), {dir.path.string(), "directory"});
+  const std::string deep = (dir.path / "deep.json").string();
+  test::WriteBytes(deep, std::string(1000000, '[') + std::string(1000000, ']'));
+  Refused(fresh, deep, {deep, "nested deeper than 64"});
+  const std::string big = (dir.path / "big.json").string();
+  test::WriteBytes(big, "{\"lr\": 0.001" + std::string(17 << 20, ' ') + "}");
+  Refused(fresh, big, {big, "more than the 16777216"});
+  fs::remove(big);
+  const std::string huge = (dir.path / "huge.json").string();
+  test::WriteBytes(huge, "{\"lr\": 1e400}");
+  Refused(fresh, huge, {huge, "1e400"});
+  CHECK_FALSE(fs::exists(out));
+  // A finished run: config.json and model.json nested 10^6 deep are refused by --resume and pg-eval.
+  const auto ok = test::Run(fresh + cfg);
+  INFO(ok.err);
+  REQUIRE(ok.exit_code == 0);
+  const std::string cj = test::ReadBytes(out + "/config.json"), mj = test::ReadBytes(out + "/model.json");
+  const std::string nested = "{\"a\": " + std::string(1000000, '[') + std::string(1000000, ']') + "}";
+  const std::string ev = " --tasks " + play + " --out " + (dir.path / "e").string();
+  test::WriteBytes(out + "/config.json", nested);
+  Refused(kTrain, "--resume " + out, {out + "/config.json", "nested deeper"});
+  Refused(kEval, "--models " + out + ev, {out + "/config.json", "nested deeper"});
+  test::WriteBytes(out + "/config.json", cj);
+  test::WriteBytes(out + "/model.json", nested);
+  Refused(kTrain, "--resume " + out, {out + "/model.json", "nested deeper"});
+  Refused(kEval, "--models " + out + ev, {out + "/model.json", "nested deeper"});
+  // model.pt that is a directory names it.
+  test::WriteBytes(out + "/model.json", mj);
+  fs::remove(out + "/model.pt");
+  fs::create_directories(out + "/model.pt");
+  Refused(kEval, "--models " + out + ev, {out + "/model.pt", "directory"});
+}
