@@ -1,8 +1,7 @@
 # --- python: the `playground` module (pybind11) over the libraries ------------------------------
 # build/python/playground/ is the package: __init__.py (spaces, the Gymnasium-style Env) and the
 # compiled _core. Use it with PYTHONPATH=build/python /usr/bin/python3 (Debian's interpreter: the
-# module is built for its headers and ABI). Installed by `cmake --install` into Python's
-# site-packages (or PG_PYTHON_INSTALL_DIR).
+# module is built for its headers and ABI), or `cmake --install build` (PG_PYTHON_INSTALL_DIR).
 # Debian's interpreter, not whatever python3 comes first on PATH (pyenv and the like).
 if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python3_EXECUTABLE /usr/bin/python3)
@@ -37,9 +36,10 @@ endforeach()
 add_custom_target(playground_py ALL DEPENDS ${PG_PY_COPIES})
 add_dependencies(_core playground_py)
 
-if(NOT PG_PYTHON_INSTALL_DIR)
-  set(PG_PYTHON_INSTALL_DIR ${Python3_SITEARCH})
-endif()
+# Relative to CMAKE_INSTALL_PREFIX: /usr/local/lib/python3.X/dist-packages by default, which
+# Debian's interpreter searches.
+set(PG_PYTHON_INSTALL_DIR "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages"
+  CACHE STRING "Where cmake --install puts the playground package")
 install(TARGETS _core LIBRARY DESTINATION ${PG_PYTHON_INSTALL_DIR}/playground)
 install(FILES ${PG_PY_SOURCES} DESTINATION ${PG_PYTHON_INSTALL_DIR}/playground)
 

@@ -91,10 +91,15 @@ class Sim {
     return d;
   }
 
-  void Step(const py::handle& action) {
+  // One control step; returns the 22-d state after it.
+  py::array_t<double> Step(const py::handle& action) {
     const robot::Action a = ToVector<robot::kActionDim>(action, "action");
-    py::gil_scoped_release release;
-    env_.Step(a);
+    rollout::Observation o;
+    {
+      py::gil_scoped_release release;
+      o = env_.Step(a);
+    }
+    return StateArray(o);
   }
 
   py::array_t<double> Observe() const { return StateArray(env_.Observe()); }

@@ -145,9 +145,8 @@ class Env:
         info["goal"] of reset); truncated at max_episode_steps."""
         if not self._started:
             raise RuntimeError("call reset() before step()")
-        self._sim.step(action)
+        state = self._sim.step(action)
         self._elapsed += 1
-        state = self._sim.observe()
         info = {"step": self._elapsed}
         success = False
         if self._episode_task is not None:
