@@ -2,6 +2,7 @@
 // Python. No torch here: learning/policies.h hides it.
 #include <cstdio>
 #include <filesystem>
+#include <mutex>
 
 #include "convert.h"
 #include "core/error.h"
@@ -85,12 +86,9 @@ class PyDataset {
   }
   py::dict Episode(const py::handle& key) const {
     const std::string name = Name(key);
-    dataset::Episode e;
-    {
-      py::gil_scoped_release release;
-      e = r().Read(name);
-    }
-    return EpisodeDict(std::move(e));
+    // Read with the GIL held: HDF5 (Debian's serial build) is not thread-safe, and the GIL is
+    // what serialises every HDF5 call made from Python.
+    return EpisodeDict(r().Read(name));
   }
   int64_t NumSamples(const py::handle& key) const { return r().NumSamples(Name(key)); }
 
@@ -127,6 +125,7 @@ class PyPolicy {
           throw py::value_error("task index must be in [0, 18), got " + std::to_string(g.task));
       }
     }
+    std::lock_guard<std::mutex> lock(mu_);
     policy_->Reset(g, seed);
     reset_ = true;
   }
@@ -136,6 +135,7 @@ class PyPolicy {
     robot::Action a;
     {
       py::gil_scoped_release release;
+      std::lock_guard<std::mutex> lock(mu_);  // Python threads may share a policy
       a = policy_->Act(o);
     }
     return py::array_t<double>(robot::kActionDim, a.data());
@@ -144,6 +144,7 @@ class PyPolicy {
  private:
   std::shared_ptr<rollout::PolicyFactory> factory_;
   std::unique_ptr<rollout::Policy> policy_;
+  std::mutex mu_;
   bool reset_ = false;
 };
 
@@ -175,6 +176,17 @@ void BindData(py::module_& m) {
         return "<playground.Dataset " + d.path() + ": " + d.r().info().kind + ", " + std::to_string(d.names().size()) +
                " episodes, " + std::to_string(d.total()) + " steps>";
       });
+
+  m.def(
+      "import_h5",
+      [](const std::string& in, const std::string& out, double timeout_s) {
+        if (!std::filesystem::exists(in)) throw py::value_error(in + ": no such file");
+        if (!(timeout_s > 0)) throw py::value_error("timeout_s must be > 0");
+        dataset::ImportForeign(in, out, timeout_s);
+      },
+      py::arg("path"), py::arg("out"), py::arg("timeout_s") = 300.0,
+      "A foreign (unsealed) HDF5 file, e.g. written with h5py, parsed and validated in a child process "
+      "(pg-import), written as a sealed copy to `out`.");
 
   py::class_<PyPolicy>(m, "Policy", "A trained policy (learning::LoadPolicies), identical to the C++ one.")
       .def_property_readonly("name", &PyPolicy::name)

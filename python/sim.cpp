@@ -50,16 +50,24 @@ class Sim {
   // Exactly the state of `bytes` (physics::Serialize; get_state() or a dataset keyframe).
   void SetState(const py::handle& bytes) {
     const auto b = ToBytes(bytes, "state");
+    std::lock_guard<std::mutex> lock(mu_);
     env_.ResetToBytes(b, "state");
   }
-  py::bytes GetState() const { return FromBytes(physics::Serialize(env_.state())); }
-  uint64_t StateHash() const { return env_.state_hash(); }
+  py::bytes GetState() const {
+    std::lock_guard<std::mutex> lock(mu_);
+    return FromBytes(physics::Serialize(env_.state()));
+  }
+  uint64_t StateHash() const {
+    std::lock_guard<std::mutex> lock(mu_);
+    return env_.state_hash();
+  }
 
   // The play and random collectors' start for seed s (rollout/seeds.h): Controller::InitialState
   // with the end effector moved by U(0, 0.03) m, both drawn from Rng(s).
   void ResetInitial(uint64_t seed) {
     Rng rng(seed);
     const double perturb_m = rng.Uniform(0.0, 0.03);
+    std::lock_guard<std::mutex> lock(mu_);
     env_.Reset(env_.controller().InitialState(perturb_m, rng));
   }
 
@@ -67,6 +75,7 @@ class Sim {
   // resets to it and returns the goal the task's expert aims at (22-d) as the checker's goal.
   py::array_t<double> ResetTask(int task, uint64_t seed) {
     const auto t = static_cast<tasks::Task>(TaskIndex(task));
+    std::lock_guard<std::mutex> lock(mu_);
     tasks::Experts experts(env_.controller());
     physics::World scratch(env_.model_ptr());
     const rollout::EpisodeSpec spec = rollout::MakeExpertSpec(experts, t, seed, 0, &scratch);
@@ -80,6 +89,7 @@ class Sim {
     rollout::PerturbResult r;
     {
       py::gil_scoped_release release;
+      std::lock_guard<std::mutex> lock(mu_);
       r = rollout::PerturbEndEffector(&env_, distance_m, rng);
     }
     py::dict d;
@@ -97,13 +107,20 @@ class Sim {
     rollout::Observation o;
     {
       py::gil_scoped_release release;
+      std::lock_guard<std::mutex> lock(mu_);
       o = env_.Step(a);
     }
     return StateArray(o);
   }
 
-  py::array_t<double> Observe() const { return StateArray(env_.Observe()); }
-  int64_t ActionsClipped() const { return env_.state().actions_clipped; }
+  py::array_t<double> Observe() const {
+    std::lock_guard<std::mutex> lock(mu_);
+    return StateArray(env_.Observe());
+  }
+  int64_t ActionsClipped() const {
+    std::lock_guard<std::mutex> lock(mu_);
+    return env_.state().actions_clipped;
+  }
 
   // The model's camera at size x size (the renderer is made on first use, and again for a new size).
   py::array_t<uint8_t> Render(int size) {
@@ -111,6 +128,7 @@ class Sim {
     rollout::Observation o;
     {
       py::gil_scoped_release release;
+      std::lock_guard<std::mutex> lock(mu_);
       if (!camera_ || camera_size_ != size) {
         camera_ = std::make_unique<render::EnvCamera>(env_.model_ptr(), size);
         camera_size_ = size;
@@ -121,6 +139,9 @@ class Sim {
   }
 
  private:
+  // Python threads may share a Sim; the GIL is released while it steps, so this serialises them
+  // (taken only without the GIL held or while holding it without waiting for it: no deadlock).
+  mutable std::mutex mu_;
   rollout::Env env_;
   std::unique_ptr<render::EnvCamera> camera_;
   int camera_size_ = 0;

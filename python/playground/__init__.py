@@ -9,11 +9,11 @@ the bits are the apps': the same seed gives the same bytes, get_state()/set_stat
 exactly, and rollout() gives the same results for every thread count. docs/python.md has the API.
 """
 from . import _core
-from ._core import Dataset, Policy, initial_state, load_policy
+from ._core import Dataset, Policy, import_h5, initial_state, load_policy
 from .env import Env, make
 from .spaces import Box
 
-__all__ = ["Box", "Dataset", "Env", "Policy", "initial_state", "load_policy", "make", "rollout", "task_names"]
+__all__ = ["Box", "Dataset", "Env", "Policy", "import_h5", "initial_state", "load_policy", "make", "rollout", "task_names"]
 
 
 def task_names():

@@ -129,6 +129,33 @@ class DatasetTest(unittest.TestCase):
         with self.assertRaisesRegex(RuntimeError, "closed"):
             ds.episodes
 
+    def test_import_h5(self):
+        """A file edited with h5py is unsealed: refused until imported, then read as before."""
+        tmp = tempfile.mkdtemp()
+        try:
+            edited, sealed = os.path.join(tmp, "edited.h5"), os.path.join(tmp, "sealed.h5")
+            shutil.copy(PLAY, edited)
+            with h5py.File(edited, "r+") as f:
+                f["data"].attrs["git"] = "edited"
+            with self.assertRaisesRegex(RuntimeError, "edited.h5"):
+                playground.Dataset(edited)
+            playground.import_h5(edited, sealed)
+            with playground.Dataset(sealed) as ds, playground.Dataset(PLAY) as orig:
+                self.assertEqual(ds.attrs["git"], "edited")
+                self.assertEqual(ds.episodes, orig.episodes)
+                a, b = ds[0], orig[0]
+                self.assertEqual(a["actions"].tobytes(), b["actions"].tobytes())
+                self.assertEqual(a["keyframes"], b["keyframes"])
+            with open(edited, "r+b") as f:  # damage inside HDF5's own structures
+                f.seek(600)
+                f.write(b"\xff" * 64)
+            with self.assertRaisesRegex(RuntimeError, "edited.h5"):
+                playground.import_h5(edited, os.path.join(tmp, "again.h5"))
+            with self.assertRaisesRegex(ValueError, "no such file"):
+                playground.import_h5(os.path.join(tmp, "none.h5"), sealed)
+        finally:
+            shutil.rmtree(tmp)
+
     def test_demo_reset_option(self):
         """The evaluation protocol's instance: a demo's own actions from its start succeed (the
         checker accepts its ground truth) and end in its final state."""

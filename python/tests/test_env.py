@@ -169,6 +169,32 @@ class DeterminismTest(unittest.TestCase):
         self.assertEqual(other.state_hash(), env.state_hash())
 
 
+class ThreadsTest(unittest.TestCase):
+    def test_threads_sharing_an_env_do_not_crash(self):
+        """The GIL is released while the simulator steps; a Sim serialises its users."""
+        import threading
+
+        env = playground.make()
+        obs, _ = env.reset(seed=0)
+        errors = []
+
+        def work():
+            try:
+                for _ in range(40):
+                    env.step(obs[:8])
+                    env.get_state()
+            except Exception as e:  # noqa: BLE001
+                errors.append(e)
+
+        threads = [threading.Thread(target=work) for _ in range(3)]
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join()
+        self.assertEqual(errors, [])
+        env.set_state(env.get_state())
+
+
 class BadInputTest(unittest.TestCase):
     def setUp(self):
         self.env = playground.make()
