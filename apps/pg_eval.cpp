@@ -225,7 +225,8 @@ int Videos(const Options& o, const std::shared_ptr<const scene::Model>& model, c
 // A pg-train run directory: what it is (config.json) and its policies (learning::LoadPolicies).
 eval::LoadedModel LoadTrained(const std::string& dir, int threads, bool action_mode, bool plan_mean, double sample_noise) {
   const std::string path = dir + "/config.json";
-  const nlohmann::ordered_json j = ReadJsonFile(path);  // size and depth capped; errors name the file
+  // Size and depth capped, and sealed by pg-train (content_hash): an edited config.json is refused.
+  const nlohmann::ordered_json j = CheckJsonSeal(ReadJsonFile(path), path);
   eval::LoadedModel m;
   m.info.dir = dir;
   try {

@@ -8,6 +8,7 @@
 #include <cstring>
 
 #include "core/error.h"
+#include "core/hash.h"
 
 namespace pg {
 
@@ -86,6 +87,35 @@ std::string ReadJsonText(const std::string& path, size_t max_bytes, int max_dept
   std::string text = ReadRegularFile(path, max_bytes);
   ParseJsonText(text, path, max_depth);
   return text;
+}
+
+namespace {
+std::string ContentHash(const nlohmann::ordered_json& j) {
+  Hasher h;
+  h.String(j.dump());
+  return HexDigest(h.Digest());
+}
+}  // namespace
+
+std::string SealJson(nlohmann::ordered_json j) {
+  j.erase("content_hash");
+  const std::string h = ContentHash(j);
+  j["content_hash"] = h;
+  return j.dump(2) + "\n";
+}
+
+nlohmann::ordered_json CheckJsonSeal(nlohmann::ordered_json j, const std::string& path) {
+  if (!j.is_object()) Fail(path, "expected a JSON object");
+  if (!j.contains("content_hash"))
+    Fail(path, "key 'content_hash': missing (written by a pg-train before files were sealed, or not by pg-train): "
+               "train the run again");
+  const auto& v = j.at("content_hash");
+  const std::string want = v.is_string() ? v.get<std::string>() : v.dump();
+  j.erase("content_hash");
+  if (ContentHash(j) != want)
+    Fail(path, "edited or corrupted: its content differs from its content_hash (a changed value changes every "
+               "result; retrain instead of editing)");
+  return j;
 }
 
 nlohmann::ordered_json ReadJsonFile(const std::string& path, size_t max_bytes, int max_depth) {

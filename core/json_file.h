@@ -26,6 +26,15 @@ nlohmann::ordered_json ParseJsonText(const std::string& text, const std::string&
 // (brackets inside strings do not count).
 void CheckJsonDepth(const std::string& text, const std::string& where, int max_depth = kMaxJsonDepth);
 
+// Sealed JSON files (a run's config.json, model.json): the object's last key "content_hash" is the
+// hash (core/hash.h) of the object's compact dump without that key, so a one-digit edit of any value
+// is refused on load naming the file. SealJson returns the pretty text (2-space indent, final newline)
+// of `j` with the hash appended; CheckJsonSeal throws "<path>: ..." when the key is missing (files
+// written before seals: refused, the run must be redone) or the hash differs, and returns `j`
+// without the key.
+std::string SealJson(nlohmann::ordered_json j);
+nlohmann::ordered_json CheckJsonSeal(nlohmann::ordered_json j, const std::string& path);
+
 // A regular file's bytes, at most max_bytes (checked before reading). Throws naming the file when
 // it is missing, not a regular file (a directory, a device) or too large.
 std::string ReadRegularFile(const std::string& path, size_t max_bytes);

@@ -77,7 +77,7 @@ std::string SpecJson(const NetSpec& s, int task, const std::string& model_hash) 
   j["norm_std"] = s.norm.std;
   j["config"] = nlohmann::ordered_json::parse(ConfigJson(s.config));
   j["model_hash"] = model_hash;
-  return j.dump(2) + "\n";
+  return SealJson(std::move(j));  // + content_hash: an edited model.json is refused on load
 }
 
 NetSpec SpecFromJson(const std::string& text, const std::string& where, int* task, std::string* model_hash) {
@@ -131,7 +131,8 @@ void SaveModel(const std::string& dir, Net& net, int task) {
 Net LoadModel(const std::string& dir, int* task) {
   const std::string jp = dir + "/model.json", mp = dir + "/model.pt";
   std::string want;
-  NetSpec spec = SpecFromJson(ReadJsonText(jp), jp, task, &want);  // size and depth capped
+  // Size and depth capped, sealed (content_hash), then validated.
+  NetSpec spec = SpecFromJson(CheckJsonSeal(ReadJsonFile(jp), jp).dump(), jp, task, &want);
   const std::vector<char> bytes = ReadBytes(mp);
   Hasher h;
   h.Bytes(bytes.data(), bytes.size());

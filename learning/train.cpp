@@ -364,6 +364,8 @@ Resolved ReadRunConfig(const std::string& dir) {
     r.o.checkpoint_every = RunInt(j, "checkpoint_every", 0, kMaxTrainSteps, p);
     r.o.tasks = j.at("tasks").get<std::vector<std::string>>();
     r.config = ParseConfig(r.o.method, j.at("config").dump(), p + ": config");
+    // Values first (a bad one is named by its key), then the seal: a valid but edited value is refused.
+    CheckJsonSeal(j, p);
     const std::string hash = j.at("dataset_hash").get<std::string>();
     if (HexDigest(FileHash(r.o.data)) != hash)
       Fail(r.o.data, "dataset changed since the run started (hash differs from " + p + ")");
@@ -443,7 +445,7 @@ void Train(const TrainOptions& in) {
     j["git"] = GitHash();
     j["torch_threads"] = torch::get_num_threads();
     j["config"] = nlohmann::ordered_json::parse(ConfigJson(r.config));
-    WriteFileAtomic(o.out + "/config.json", j.dump(2) + "\n");
+    WriteFileAtomic(o.out + "/config.json", SealJson(std::move(j)));  // + content_hash
   }
   const std::string base = std::string("pg-train ") + MethodName(o.method);
   if (o.method != Method::kBc) {

@@ -214,3 +214,50 @@ TEST_CASE("issue 16: JSON files are read with a size cap, regular files only and
   fs::create_directories(out + "/model.pt");
   Refused(kEval, "--models " + out + ev, {out + "/model.pt", "directory"});
 }
+
+TEST_CASE("issue 16: model.json and config.json are sealed: a one-digit edit is refused naming the file",
+          "[hardening16]") {
+  test::TempDir dir;
+  const std::string play = (dir.path / "play.h5").string(), cfg = (dir.path / "tiny.json").string();
+  test::WriteTinyPlay(play, 4, 100);
+  test::WriteBytes(cfg, test::TinyConfigJson(false));
+  const std::string out = (dir.path / "run").string();
+  const auto ok = test::Run(kTrain + " --method gcbc --data " + play + " --steps 4 --threads 1 --out " + out +
+                            " --config " + cfg);
+  INFO(ok.err);
+  REQUIRE(ok.exit_code == 0);
+  const std::string cj = test::ReadBytes(out + "/config.json"), mj = test::ReadBytes(out + "/model.json");
+  CHECK(cj.find("\"content_hash\"") != std::string::npos);
+  CHECK(mj.find("\"content_hash\"") != std::string::npos);
+  const std::string ev = " --tasks " + play + " --out " + (dir.path / "e").string();
+  auto edit = [](const std::string& text, const std::string& from, const std::string& to) {
+    std::string t = text;
+    const size_t at = t.find(from);
+    REQUIRE(at != std::string::npos);
+    t.replace(at, from.size(), to);
+    return t;
+  };
+  // model.json: the replan interval and the bins, each one digit.
+  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
+           {"\"replan_every\": 32", "\"replan_every\": 33"}, {"\"bins\": 256", "\"bins\": 257"}}) {
+    INFO(from);
+    test::WriteBytes(out + "/model.json", edit(mj, from, to));
+    Refused(kTrain, "--resume " + out, {out + "/model.json", "content_hash"});
+    Refused(kEval, "--models " + out + ev, {out + "/model.json", "content_hash"});
+  }
+  // Whitespace is not content: re-indented, the same model loads (the error is then the task set's).
+  test::WriteBytes(out + "/model.json", edit(mj, "\"bins\": 256", "\"bins\":    256"));
+  Refused(kEval, "--models " + out + ev, {"must be an expert set"});
+  // Without the seal (a file of an older pg-train): refused, saying so.
+  test::WriteBytes(out + "/model.json", edit(mj, "\"content_hash\"", "\"content_hash_\""));
+  Refused(kEval, "--models " + out + ev, {out + "/model.json", "key 'content_hash': missing"});
+  test::WriteBytes(out + "/model.json", mj);
+  // config.json: the seed (a valid value) one digit off.
+  test::WriteBytes(out + "/config.json", edit(cj, "\"seed\": 1", "\"seed\": 2"));
+  Refused(kTrain, "--resume " + out, {out + "/config.json", "content_hash"});
+  Refused(kEval, "--models " + out + ev, {out + "/config.json", "content_hash"});
+  test::WriteBytes(out + "/config.json", cj);
+  const auto back = test::Run(kTrain + " --resume " + out);
+  INFO(back.err);
+  CHECK(back.exit_code == 0);
+}
