@@ -92,6 +92,7 @@ inline rollout::Observation ObservationFrom(const py::handle& x, const char* wha
 
 // The PolicyFactory behind a playground.Policy (TypeError for anything else).
 std::shared_ptr<rollout::PolicyFactory> FactoryOf(const py::handle& policy);
+bool IsTrainedPolicy(const py::handle& policy);
 
 void BindSim(py::module_& m);
 void BindData(py::module_& m);

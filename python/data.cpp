@@ -150,6 +150,8 @@ class PyPolicy {
 
 }  // namespace
 
+bool IsTrainedPolicy(const py::handle& policy) { return py::isinstance<PyPolicy>(policy); }
+
 std::shared_ptr<rollout::PolicyFactory> FactoryOf(const py::handle& policy) {
   if (!py::isinstance<PyPolicy>(policy)) throw py::type_error("policy must be a playground.Policy (load_policy)");
   return policy.cast<const PyPolicy&>().factory();

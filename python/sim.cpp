@@ -219,9 +219,32 @@ py::list Rollout(const py::sequence& states, const py::sequence& actions, int th
   return result;
 }
 
+// A Python object as a rollout::Policy: reset(goal, seed) (if it has one) and act(obs) or a plain
+// callable obs -> action. Every call takes the GIL; the object is borrowed (the caller's
+// arguments keep it alive), so worker threads never touch its reference count.
+class PythonPolicy : public rollout::Policy {
+ public:
+  explicit PythonPolicy(PyObject* obj) : obj_(obj) {}
+  void Reset(const rollout::Goal& goal, uint64_t seed) override {
+    py::gil_scoped_acquire gil;
+    py::handle h(obj_);
+    if (py::hasattr(h, "reset")) h.attr("reset")(py::arg("goal") = StateArray(goal.obs), py::arg("seed") = seed);
+  }
+  robot::Action Act(const rollout::Observation& obs) override {
+    py::gil_scoped_acquire gil;
+    py::handle h(obj_);
+    py::object a = py::hasattr(h, "act") ? h.attr("act")(StateArray(obs)) : h(StateArray(obs));
+    return ToVector<robot::kActionDim>(a, "the policy's action");
+  }
+  std::string name() const override { return "python"; }
+
+ private:
+  PyObject* obj_;
+};
+
 // Closed-loop rollouts of a trained policy: the episode loop of collection and evaluation
 // (rollout::RunEpisodes), each rollout with its own start, goal and policy seed.
-py::list PolicyRollout(const py::handle& policy, const py::sequence& states, const py::object& goals,
+py::list PolicyRollout(const py::object& policy, const py::sequence& states, const py::object& goals,
                        const py::object& seeds, int64_t horizon, const py::object& task, bool stop_on_success,
                        int threads) {
   const size_t n = py::len(states);
@@ -232,7 +255,15 @@ py::list PolicyRollout(const py::handle& policy, const py::sequence& states, con
   if (!seeds.is_none() && py::len(seeds) != n)
     throw py::value_error("rollout: " + std::to_string(n) + " states but " + std::to_string(py::len(seeds)) + " seeds");
   const int t = task.is_none() ? -1 : TaskIndex(task.cast<int>());
-  auto factory = FactoryOf(policy);
+  std::shared_ptr<rollout::PolicyFactory> factory;
+  if (IsTrainedPolicy(policy)) {
+    factory = FactoryOf(policy);  // C++ all the way
+  } else if (py::hasattr(policy, "act") || PyCallable_Check(policy.ptr())) {
+    PyObject* obj = policy.ptr();
+    factory = std::make_shared<rollout::FunctionFactory>([obj] { return std::make_unique<PythonPolicy>(obj); });
+  } else {
+    throw py::type_error("policy must be a playground.Policy, an object with act(obs) (and reset(goal, seed)) or a callable");
+  }
   auto model = SharedModel();
   robot::Controller ctrl(model);
   std::vector<rollout::EpisodeSpec> specs(n);

@@ -27,9 +27,14 @@ def rollout(states, actions=None, threads=1, *, policy=None, goals=None, seeds=N
     or a dataset keyframe) exactly, then
 
     - open loop: applies actions[i] (T_i x 8; or one N x T x 8 array), or
-    - closed loop: runs `policy` (load_policy) for `horizon` steps with goal goals[i] (22-d;
-      default: the start), reset seed seeds[i] (default i) and, with `task`, the task's checker
-      (the task is also the policy's, for BC and Multitask BC); stop_on_success ends at success.
+    - closed loop: runs `policy` for `horizon` steps with goal goals[i] (22-d; default: the
+      start), reset seed seeds[i] (default i) and, with `task`, the task's checker (the task is
+      also the policy's, for BC and Multitask BC); stop_on_success ends at success. The policy is
+      a playground.Policy (load_policy: C++ throughout, one copy per thread), or any Python object
+      with act(obs) -> action (and optionally reset(goal, seed)), or a callable obs -> action;
+      Python policies are called with the GIL held, one call at a time, from the worker threads
+      (a stateful one shared by several threads is called in a timing-dependent order: use
+      threads=1 for it).
 
     Returns one dict per rollout, in input order: "obs" ((T_i + 1) x 22: the state before each
     action and after the last), "state" (the final state's bytes), "state_hash"; open loop also
@@ -44,6 +49,10 @@ def rollout(states, actions=None, threads=1, *, policy=None, goals=None, seeds=N
     if actions is not None:
         raise ValueError("rollout: give actions or policy=, not both")
     task_index = None if task is None else (_core.task_index(task) if isinstance(task, str) else int(task))
-    return _core.policy_rollout(policy, list(states), None if goals is None else list(goals),
-                                None if seeds is None else [int(s) for s in seeds], int(horizon), task_index,
+    if seeds is not None:
+        seeds = [int(s) for s in seeds]
+        if any(s < 0 or s >= 2**64 for s in seeds):
+            raise ValueError("rollout: seeds must be integers in [0, 2**64)")
+    return _core.policy_rollout(policy, list(states), None if goals is None else list(goals), seeds,
+                                int(horizon), task_index,
                                 bool(stop_on_success), int(threads))

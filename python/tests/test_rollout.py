@@ -85,6 +85,57 @@ class RolloutTest(unittest.TestCase):
         # With the GIL held for the whole rollout (~0.5 s) this loop could not run at all.
         self.assertGreater(ticks[0], 1000)
 
+    def test_python_policies(self):
+        env = playground.make()
+        starts = []
+        for s in range(3):
+            env.reset(seed=s)
+            starts.append(env.get_state())
+        step = np.array([0.004, -0.003, 0.002, 0, 0, 0.01, 0, 0])
+
+        def push(obs):  # a stateless callable
+            return obs[:8] + step
+
+        one = playground.rollout(starts, policy=push, horizon=15, threads=1)
+        two = playground.rollout(starts, policy=push, horizon=15, threads=2)
+        for i, (a, b) in enumerate(zip(one, two)):
+            self.assertEqual(a["obs"].tobytes(), b["obs"].tobytes())
+            obs, _ = env.reset(options={"state": starts[i]})
+            rows = [obs]
+            for _ in range(15):
+                obs = env.step(push(obs))[0]
+                rows.append(obs)
+            self.assertEqual(np.stack(rows).tobytes(), a["obs"].tobytes())
+            self.assertEqual(env.get_state(), a["state"])
+
+        class Counter:  # an object with reset(goal, seed) and act(obs)
+            def reset(self, goal, seed):
+                self.goal, self.seed, self.n = goal, seed, 0
+
+            def act(self, obs):
+                self.n += 1
+                return self.goal[:8] + step * self.n
+
+        c = Counter()
+        r = playground.rollout(starts[:1], policy=c, seeds=[9], horizon=4, task="open_drawer")
+        self.assertEqual((c.seed, c.n), (9, 4))
+        np.testing.assert_array_equal(r[0]["actions"][3], c.goal[:8] + 4 * step)
+        self.assertFalse(r[0]["success"])
+
+        def boom(obs):
+            raise ZeroDivisionError("boom")
+
+        with self.assertRaisesRegex(ZeroDivisionError, "boom"):
+            playground.rollout(starts, policy=boom, horizon=3, threads=2)
+        with self.assertRaisesRegex(ValueError, r"the policy's action must have shape \(8,\)"):
+            playground.rollout(starts, policy=lambda obs: obs[:3], horizon=3)
+        with self.assertRaisesRegex(ValueError, r"the policy's action\[0\] is nan"):
+            playground.rollout(starts, policy=lambda obs: obs[:8] * np.nan, horizon=3)
+        with self.assertRaises(TypeError):
+            playground.rollout(starts, policy=42, horizon=3)
+        with self.assertRaisesRegex(ValueError, "seeds"):
+            playground.rollout(starts, policy=push, seeds=[-1, 0, 1])
+
     def test_bad_input(self):
         s = playground.initial_state()
         with self.assertRaisesRegex(ValueError, "2 states but 1 action"):
