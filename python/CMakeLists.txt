@@ -12,12 +12,12 @@ find_package(pybind11 2.6 CONFIG REQUIRED)  # Debian's pybind11-dev
 # The libraries end up in a shared object: compile them position independent (the same code and
 # the same floating-point results as before; only how addresses are formed changes).
 set_target_properties(pg_core pg_scene pg_physics pg_spaces pg_robot pg_tasks pg_dataset pg_policy
-  pg_rollout pg_learn_data pg_learning pg_render pg_env_camera
+  pg_rollout pg_learn_data pg_learning pg_render pg_env_camera pg_eval
   PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 set(PG_PY_DIR ${PROJECT_BINARY_DIR}/python/playground)
-pybind11_add_module(_core MODULE module.cpp sim.cpp data.cpp)
-target_link_libraries(_core PRIVATE pg_rollout pg_env_camera pg_learning)
+pybind11_add_module(_core MODULE module.cpp sim.cpp data.cpp eval.cpp)
+target_link_libraries(_core PRIVATE pg_rollout pg_env_camera pg_learning pg_eval)
 # Keep the static libraries' symbols (Bullet's, ours) out of the module's dynamic symbol table,
 # so nothing clashes with other extensions loaded into the same interpreter.
 target_link_options(_core PRIVATE -Wl,--exclude-libs,ALL)
@@ -48,11 +48,12 @@ if(PG_BUILD_TESTS)
   # Python tests: Debian's interpreter, the build tree's package, plain unittest (no pytest needed).
   add_executable(pg_policy_actions tests/policy_actions.cpp)
   target_link_libraries(pg_policy_actions PRIVATE pg_learning pg_dataset)
-  add_dependencies(pg_policy_actions _core pg-train pg-collect)  # what the tests run
+  add_dependencies(pg_policy_actions _core pg-train pg-collect pg-eval)  # what the tests run
   set(PG_PY_ENV "PYTHONPATH=${PROJECT_BINARY_DIR}/python" "OMP_WAIT_POLICY=PASSIVE"
     "PG_SOURCE_DIR=${PROJECT_SOURCE_DIR}" "PG_TRAIN_EXE=$<TARGET_FILE:pg-train>" "PG_COLLECT_EXE=$<TARGET_FILE:pg-collect>"
+    "PG_EVAL_EXE=$<TARGET_FILE:pg-eval>"
     "PG_POLICY_ACTIONS_EXE=$<TARGET_FILE:pg_policy_actions>")
-  foreach(t env rollout dataset policy render)
+  foreach(t env rollout dataset policy eval render)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${t}.py)
       add_test(NAME python_${t} COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${t}.py)
       set_tests_properties(python_${t} PROPERTIES ENVIRONMENT "${PG_PY_ENV}" TIMEOUT 300)

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "rollout/policy.h"
+#include "scene/model.h"
 
 namespace pg::py_binding {
 
@@ -93,6 +94,17 @@ inline rollout::Observation ObservationFrom(const py::handle& x, const char* wha
 // The PolicyFactory behind a playground.Policy (TypeError for anything else).
 std::shared_ptr<rollout::PolicyFactory> FactoryOf(const py::handle& policy);
 bool IsTrainedPolicy(const py::handle& policy);
+// The run directory a playground.Policy was loaded from.
+std::string PolicyDir(const py::handle& policy);
+// A PolicyFactory over a Python policy (an object with act(obs) and optionally reset(goal, seed),
+// or a callable obs -> action), borrowed: the caller keeps it alive while the factory is used.
+std::shared_ptr<rollout::PolicyFactory> PythonFactory(PyObject* policy);
+// Any of the above (TypeError otherwise).
+std::shared_ptr<rollout::PolicyFactory> AnyFactory(const py::object& policy);
+// The scene, loaded once per process.
+std::shared_ptr<const scene::Model> SharedModel();
+
+void BindEval(py::module_& m);
 
 void BindSim(py::module_& m);
 void BindData(py::module_& m);

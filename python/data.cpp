@@ -103,7 +103,9 @@ class PyPolicy {
     if (!std::filesystem::is_directory(dir)) throw py::value_error(dir + ": no such run directory");
     factory_ = learning::LoadPolicies(dir, o);
     policy_ = factory_->Make();
+    dir_ = dir;
   }
+  const std::string& dir() const { return dir_; }
   const std::shared_ptr<rollout::PolicyFactory>& factory() const { return factory_; }
   std::string name() const { return policy_->name(); }
   void Reset(const py::object& goal, uint64_t seed, const py::object& task) {
@@ -145,12 +147,14 @@ class PyPolicy {
   std::shared_ptr<rollout::PolicyFactory> factory_;
   std::unique_ptr<rollout::Policy> policy_;
   std::mutex mu_;
+  std::string dir_;
   bool reset_ = false;
 };
 
 }  // namespace
 
 bool IsTrainedPolicy(const py::handle& policy) { return py::isinstance<PyPolicy>(policy); }
+std::string PolicyDir(const py::handle& policy) { return policy.cast<const PyPolicy&>().dir(); }
 
 std::shared_ptr<rollout::PolicyFactory> FactoryOf(const py::handle& policy) {
   if (!py::isinstance<PyPolicy>(policy)) throw py::type_error("policy must be a playground.Policy (load_policy)");
@@ -192,6 +196,7 @@ void BindData(py::module_& m) {
 
   py::class_<PyPolicy>(m, "Policy", "A trained policy (learning::LoadPolicies), identical to the C++ one.")
       .def_property_readonly("name", &PyPolicy::name)
+      .def_property_readonly("run_dir", &PyPolicy::dir)
       .def("reset", &PyPolicy::Reset, py::arg("goal") = py::none(), py::arg("seed") = 0, py::arg("task") = py::none(),
            "Starts an episode: goal = the 22-d goal state (goal-conditioned models), task = name or index (BC, "
            "Multitask BC); everything random comes from seed.")

@@ -7,4 +7,5 @@ PYBIND11_MODULE(_core, m) {
   m.doc() = "Playground's C++ core (rollout::Env, datasets, trained policies)";
   pg::py_binding::BindSim(m);
   pg::py_binding::BindData(m);
+  pg::py_binding::BindEval(m);
 }

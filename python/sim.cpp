@@ -18,10 +18,8 @@
 #include "tasks/tasks.h"
 
 namespace pg::py_binding {
-namespace {
 
-// The scene is loaded once per process (DefaultScenePath: models/ of the source tree, or PG_SCENE /
-// PG_MODELS) and shared by every Sim and rollout.
+// DefaultScenePath: models/ of the source tree, or PG_SCENE / PG_MODELS.
 std::shared_ptr<const scene::Model> SharedModel() {
   static std::mutex mu;
   static std::shared_ptr<const scene::Model> model;
@@ -29,6 +27,8 @@ std::shared_ptr<const scene::Model> SharedModel() {
   if (!model) model = scene::LoadModel(scene::DefaultScenePath());
   return model;
 }
+
+namespace {
 
 tasks::Snapshot SnapshotFrom(const py::handle& x, const char* what) {
   return rollout::SnapshotOf(ObservationFrom(x, what));
@@ -255,15 +255,7 @@ py::list PolicyRollout(const py::object& policy, const py::sequence& states, con
   if (!seeds.is_none() && py::len(seeds) != n)
     throw py::value_error("rollout: " + std::to_string(n) + " states but " + std::to_string(py::len(seeds)) + " seeds");
   const int t = task.is_none() ? -1 : TaskIndex(task.cast<int>());
-  std::shared_ptr<rollout::PolicyFactory> factory;
-  if (IsTrainedPolicy(policy)) {
-    factory = FactoryOf(policy);  // C++ all the way
-  } else if (py::hasattr(policy, "act") || PyCallable_Check(policy.ptr())) {
-    PyObject* obj = policy.ptr();
-    factory = std::make_shared<rollout::FunctionFactory>([obj] { return std::make_unique<PythonPolicy>(obj); });
-  } else {
-    throw py::type_error("policy must be a playground.Policy, an object with act(obs) (and reset(goal, seed)) or a callable");
-  }
+  auto factory = AnyFactory(policy);
   auto model = SharedModel();
   robot::Controller ctrl(model);
   std::vector<rollout::EpisodeSpec> specs(n);
@@ -318,6 +310,16 @@ py::list PolicyRollout(const py::object& policy, const py::sequence& states, con
 }
 
 }  // namespace
+
+std::shared_ptr<rollout::PolicyFactory> PythonFactory(PyObject* obj) {
+  return std::make_shared<rollout::FunctionFactory>([obj] { return std::make_unique<PythonPolicy>(obj); });
+}
+
+std::shared_ptr<rollout::PolicyFactory> AnyFactory(const py::object& policy) {
+  if (IsTrainedPolicy(policy)) return FactoryOf(policy);  // C++ all the way
+  if (py::hasattr(policy, "act") || PyCallable_Check(policy.ptr())) return PythonFactory(policy.ptr());
+  throw py::type_error("policy must be a playground.Policy, an object with act(obs) (and reset(goal, seed)) or a callable");
+}
 
 void BindSim(py::module_& m) {
   py::class_<Sim>(m, "Sim", "One simulated playground (rollout::Env); playground.Env is built on it.")

@@ -13,7 +13,8 @@ from ._core import Dataset, Policy, import_h5, initial_state, load_policy
 from .env import Env, make
 from .spaces import Box
 
-__all__ = ["Box", "Dataset", "Env", "Policy", "import_h5", "initial_state", "load_policy", "make", "rollout", "task_names"]
+__all__ = ["Box", "Dataset", "Env", "Policy", "import_h5", "evaluate", "initial_state", "load_policy", "make", "rollout",
+           "task_names"]
 
 
 def task_names():
@@ -56,3 +57,18 @@ def rollout(states, actions=None, threads=1, *, policy=None, goals=None, seeds=N
     return _core.policy_rollout(policy, list(states), None if goals is None else list(goals), seeds,
                                 int(horizon), task_index,
                                 bool(stop_on_success), int(threads))
+
+
+def evaluate(policy, tasks_file, split="test", seed=0, horizon=300, levels=(0.0,), threads=2, stop_on_success=False):
+    """The paper's evaluation of one policy — pg-eval's protocol, seeds and records (README
+    "Evaluation protocol"): every demo of `split` in the expert file `tasks_file` is a task
+    instance (its start restored exactly, its final state the goal), run for `horizon` steps at
+    every perturbation level in `levels` (metres). `policy` is a playground.Policy, a pg-train run
+    directory (loaded as pg-eval loads it), "builtin:replay", "builtin:random", or a Python policy
+    (see rollout). Returns one dict per rollout, in pg-eval's job order: task, demo, demo_index,
+    perturb_m, seed, success, success_end, first_success, steps, final_hash, perturb_achieved_m,
+    perturb_redraws, model, method, job. The same for every thread count."""
+    if isinstance(policy, str) and not policy.startswith("builtin:"):
+        policy = load_policy(policy, threads=1)
+    return _core.evaluate(policy, str(tasks_file), split, int(seed), int(horizon), [float(x) for x in levels],
+                          int(threads), bool(stop_on_success))
