@@ -17,6 +17,7 @@
 #include "core/error.h"
 #include "core/hash.h"
 #include "core/json_file.h"
+#include "learning/data.h"
 #include "eval/evaluate.h"
 #include "render/env_camera.h"
 #include "render/video.h"
@@ -92,7 +93,37 @@ std::vector<eval::ModelInfo> ParseModelsJson(const std::string& text, const std:
   return out;
 }
 
-std::string ConfigJson(const Options& o, const std::vector<eval::ModelInfo>& ms) {
+// What a model is, by content (not by path): the hash of its run's config.json and every model.json
+// (bc: one per task directory; model.json holds the hash of its model.pt). A model retrained at the
+// same path gets another identity. Built-ins are their name.
+std::string ModelIdentity(const std::string& dir) {
+  if (dir.rfind("builtin:", 0) == 0) return dir;
+  Hasher h;
+  std::vector<std::string> files = {dir + "/config.json", dir + "/model.json"};
+  std::vector<std::string> subs;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (e.is_directory() && fs::exists(e.path() / "model.json") && e.path().filename() != "best" &&
+        e.path().filename() != "last")
+      subs.push_back((e.path() / "model.json").string());
+  std::sort(subs.begin(), subs.end());
+  files.insert(files.end(), subs.begin(), subs.end());
+  for (const auto& f : files) {
+    if (!fs::exists(f)) continue;
+    h.String(f.substr(dir.size()));
+    h.String(ReadRegularFile(f, kMaxJsonBytes));
+  }
+  return HexDigest(h.Digest());
+}
+
+// The identity of an evaluation: every setting a part's records depend on. --merge refuses parts
+// whose identities differ (naming the key); threads, shard K and git may differ.
+const char* const kIdentityKeys[] = {"command", "tasks_hash", "split", "seed", "horizon", "stop_on_success",
+                                     "action_mode", "plan_mean", "sample_noise", "only", "levels", "model_ids",
+                                     "instances", "jobs", "shards"};
+
+std::string ConfigJson(const Options& o, const std::vector<eval::ModelInfo>& ms, const std::string& tasks_hash,
+                       size_t instances) {
   std::string s = "{\"command\": " + JsonString(kApp) + ", \"tasks\": " + JsonString(o.tasks) + ", \"split\": " +
                   JsonString(o.split) + ", \"seed\": " + std::to_string(o.eval.seed) + ", \"horizon\": " +
                   std::to_string(o.eval.horizon) + ", \"stop_on_success\": " + (o.eval.stop_on_success ? "true" : "false") +
@@ -103,7 +134,12 @@ std::string ConfigJson(const Options& o, const std::vector<eval::ModelInfo>& ms)
   for (size_t i = 0; i < o.eval.levels.size(); ++i) s += (i ? ", " : "") + Num(o.eval.levels[i]);
   s += "], \"models\": [";
   for (size_t i = 0; i < ms.size(); ++i) s += (i ? ", " : "") + JsonString(ms[i].dir);
-  s += "], \"shard\": " + JsonString(std::to_string(o.eval.shard) + "/" + std::to_string(o.eval.shards)) +
+  s += "], \"model_ids\": [";
+  for (size_t i = 0; i < ms.size(); ++i) s += (i ? ", " : "") + JsonString(ModelIdentity(ms[i].dir));
+  s += "], \"tasks_hash\": " + JsonString(tasks_hash) + ", \"instances\": " + std::to_string(instances) +
+       ", \"jobs\": " + std::to_string(o.eval.levels.size() * ms.size() * instances) +
+       ", \"shards\": " + std::to_string(o.eval.shards);
+  s += ", \"shard\": " + JsonString(std::to_string(o.eval.shard) + "/" + std::to_string(o.eval.shards)) +
        ", \"threads\": " + std::to_string(o.eval.threads) + ", \"git\": " + JsonString(GitHash()) + "}";
   return s;
 }
@@ -334,26 +370,95 @@ int EvalMain(int argc, char** argv) {
     if (o.eval.shards < 1 || o.eval.shard < 0 || o.eval.shard >= o.eval.shards)
       Fail("--shard", "expected K/N with 0 <= K < N, got '" + Cite(o.shard) + "'");
   }
-  fs::create_directories(o.out);
+  // --out must not be, or lie inside, an input: evaluating D into D replaced its training
+  // config.json; merging p0 p1 into p0 overwrote a part.
+  {
+    const fs::path out = fs::weakly_canonical(fs::absolute(o.out));
+    std::vector<std::string> inputs = o.merge;
+    for (const auto& m : o.models)
+      if (m.rfind("builtin:", 0) != 0) inputs.push_back(m);
+    for (const auto& in : inputs) {
+      std::error_code ec;
+      const fs::path p = fs::weakly_canonical(fs::absolute(in), ec);
+      if (ec) continue;
+      const auto mis = std::mismatch(p.begin(), p.end(), out.begin(), out.end());
+      if (mis.first == p.end())
+        Fail("--out", "'" + Cite(o.out) + "' is " + (mis.second == out.end() ? "" : "inside ") + "the input '" + Cite(in) +
+                          "': write the results elsewhere");
+    }
+  }
 
   if (!o.merge.empty()) {
-    // Records of every part, checked to be parts of one evaluation, in job order.
+    // Parts of one evaluation only: the same identity (models by content, task set by hash, split,
+    // seed, horizon, policy options, levels, app, number of shards), every job exactly once, every
+    // record consistent with the job it claims to be.
     std::vector<eval::RolloutRecord> all;
     std::vector<eval::ModelInfo> ms;
     std::string models_json;
+    nlohmann::ordered_json identity;
+    std::vector<double> levels;
+    int64_t jobs = 0, instances = 0;
     for (const auto& dir : o.merge) {
+      const std::string cp = dir + "/config.json";
+      const auto cj = ReadJsonFile(cp);
+      nlohmann::ordered_json id;
+      for (const char* k : kIdentityKeys) {
+        if (!cj.contains(k))
+          Fail(cp, std::string("key '") + k + "': missing (not a part written by this version of " + kApp + ")");
+        id[k] = cj.at(k);
+      }
+      if (id.at("command") != kApp)
+        Fail(cp, "key 'command': a part of " + Cite(id.at("command").dump()) + ", not of " + kApp);
       const std::string mj = ReadJsonText(dir + "/models.json");
-      if (models_json.empty()) models_json = mj, ms = ParseModelsJson(mj, dir + "/models.json");
-      else if (mj != models_json) Fail(dir + "/models.json", "a part of another evaluation (other models)");
-      auto part = eval::ParseRecordsCsv(ReadText(dir + "/records.csv"), dir + "/records.csv");
+      if (identity.is_null()) {
+        identity = id;
+        models_json = mj;
+        ms = ParseModelsJson(mj, dir + "/models.json");
+        try {
+          levels = id.at("levels").get<std::vector<double>>();
+          jobs = id.at("jobs").get<int64_t>();
+          instances = id.at("instances").get<int64_t>();
+        } catch (const nlohmann::json::exception&) {
+          Fail(cp, "keys 'levels', 'jobs', 'instances': malformed");
+        }
+        if (jobs != static_cast<int64_t>(levels.size() * ms.size()) * instances || jobs <= 0)
+          Fail(cp, "key 'jobs': " + std::to_string(jobs) + " is not levels x models x instances");
+      } else {
+        for (const char* k : kIdentityKeys)
+          if (id.at(k) != identity.at(k))
+            Fail(cp, std::string("key '") + k + "': a part of another evaluation (" + Cite(id.at(k).dump()) + " here, " +
+                         Cite(identity.at(k).dump()) + " in " + o.merge[0] + "/config.json)");
+        if (mj != models_json) Fail(dir + "/models.json", "a part of another evaluation (other models)");
+      }
+      const std::string rp = dir + "/records.csv";
+      auto part = eval::ParseRecordsCsv(ReadText(rp), rp);
+      const int64_t per_model = instances, per_level = static_cast<int64_t>(ms.size()) * instances;
+      for (size_t i = 0; i < part.size(); ++i) {
+        const auto& r = part[i];
+        const std::string at = rp + ": record " + std::to_string(i + 1) + " (job " + std::to_string(r.job) + ")";
+        if (r.job < 0 || r.job >= jobs) Fail(at, "job index out of range [0, " + std::to_string(jobs) + ")");
+        const size_t level = static_cast<size_t>(r.job / per_level);
+        const size_t model = static_cast<size_t>((r.job % per_level) / per_model);
+        if (r.model != ms[model].dir || r.method != ms[model].method)
+          Fail(at, "model '" + Cite(r.model) + "' (" + Cite(r.method) + ") is not model " + std::to_string(model) +
+                       " of models.json ('" + Cite(ms[model].dir) + "', " + ms[model].method + ")");
+        if (r.perturb_m != levels[level])
+          Fail(at, "perturbation " + Num(r.perturb_m) + " is not the job's level " + Num(levels[level]));
+      }
       all.insert(all.end(), part.begin(), part.end());
     }
     std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.job < b.job; });
-    for (size_t i = 0; i < all.size(); ++i)
-      if (static_cast<int64_t>(i) != all[i].job)
-        Fail("--merge", "the parts do not cover the jobs exactly (job " + std::to_string(i) + " is " +
-                            (i < all.size() && all[i].job > static_cast<int64_t>(i) ? "missing" : "duplicated") + ")");
+    for (size_t i = 1; i < all.size(); ++i)
+      if (all[i].job == all[i - 1].job) Fail("--merge", "job " + std::to_string(all[i].job) + " appears twice in the parts");
+    if (static_cast<int64_t>(all.size()) != jobs) {
+      int64_t missing = 0;
+      for (size_t i = 0; i < all.size() && missing == static_cast<int64_t>(i); ++i)
+        if (all[i].job == missing) ++missing;
+      Fail("--merge", "the parts hold " + std::to_string(all.size()) + " of the evaluation's " + std::to_string(jobs) +
+                          " jobs (job " + std::to_string(missing) + " is missing)");
+    }
     const std::string config = ReadJsonText(o.merge[0] + "/config.json");
+    fs::create_directories(o.out);
     WriteFileAtomic(o.out + "/models.json", models_json);
     WriteFileAtomic(o.out + "/records.csv", eval::RecordsCsv(all));
     WriteFileAtomic(o.out + "/config.json", config);
@@ -393,8 +498,9 @@ int EvalMain(int argc, char** argv) {
     render::EnvCamera cam(model, image);
     for (auto& inst : instances) cam.Render(inst.final, &inst.goal_obs);
   }
+  fs::create_directories(o.out);
   const eval::CameraFactory camera = [model](int size) { return std::make_unique<render::EnvCamera>(model, size); };
-  const std::string config = ConfigJson(o, infos);
+  const std::string config = ConfigJson(o, infos, HexDigest(learning::FileHash(o.tasks)), instances.size());
 
   if (o.job >= 0) {
     const auto jobs = eval::MakeJobs(o.eval.levels.size(), ms.size(), instances.size());

@@ -1,6 +1,8 @@
 #include "eval/evaluate.h"
 
 #include <algorithm>
+#include <cerrno>
+#include <cstdlib>
 #include <cmath>
 #include <cstdio>
 #include <set>
@@ -224,27 +226,68 @@ std::vector<RolloutRecord> ParseRecordsCsv(const std::string& text, const std::s
     const int n = lines[k];
     const std::string at = where + ":" + std::to_string(n);
     if (f.size() != 15) Fail(at, "expected 15 columns, got " + std::to_string(f.size()));
-    try {
-      RolloutRecord r;
-      r.job = std::stoll(f[0]);
-      r.model = f[1];
-      r.method = f[2];
-      r.task = f[3];
-      r.demo = f[4];
-      r.demo_index = std::stoi(f[5]);
-      r.perturb_m = std::stod(f[6]);
-      r.seed = std::stoull(f[7]);
-      r.success = f[8] == "1";
-      r.success_end = f[9] == "1";
-      r.first_success = std::stoll(f[10]);
-      r.steps = std::stoll(f[11]);
-      r.final_hash = std::stoull(f[12], nullptr, 16);
-      r.perturb_achieved_m = std::stod(f[13]);
-      r.perturb_redraws = std::stoi(f[14]);
-      out.push_back(r);
-    } catch (const std::exception&) {
-      Fail(at, "malformed record");
+    // Every field whole and in its range: a hand-edited success of 2, a NaN perturbation or a job
+    // index with trailing text is refused naming the line and the column, not read as something else.
+    static const char* const kCols[15] = {"job", "model", "method", "task", "demo", "demo_index", "perturb_m", "seed",
+                                         "success", "success_end", "first_success", "steps", "final_hash",
+                                         "perturb_achieved_m", "perturb_redraws"};
+    auto bad = [&](int c, const std::string& want) -> void {
+      Fail(at, std::string("column ") + kCols[c] + ": '" + Cite(f[static_cast<size_t>(c)]) + "' is not " + want);
+    };
+    auto whole = [&](int c, long long lo, long long hi) -> long long {
+      const std::string& t = f[static_cast<size_t>(c)];
+      const bool neg = !t.empty() && t[0] == '-';
+      const std::string digits = neg ? t.substr(1) : t;
+      if (digits.empty() || digits.size() > 18 || digits.find_first_not_of("0123456789") != std::string::npos ||
+          (digits.size() > 1 && digits[0] == '0'))
+        bad(c, "a whole number");
+      const long long v = neg ? -std::stoll(digits) : std::stoll(digits);
+      if (v < lo || v > hi) bad(c, "in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+      return v;
+    };
+    auto real = [&](int c) -> double {
+      const std::string& t = f[static_cast<size_t>(c)];
+      char* end = nullptr;
+      const double v = std::strtod(t.c_str(), &end);
+      if (t.empty() || end != t.c_str() + t.size() || !std::isfinite(v) || v < 0 || v > 1e3 ||
+          t.find_first_of("xX ") != std::string::npos)
+        bad(c, "a finite distance in m");
+      return v;
+    };
+    auto flag = [&](int c) -> bool {
+      if (f[static_cast<size_t>(c)] != "0" && f[static_cast<size_t>(c)] != "1") bad(c, "0 or 1");
+      return f[static_cast<size_t>(c)] == "1";
+    };
+    RolloutRecord r;
+    r.job = whole(0, 0, 999999999999999LL);
+    r.model = f[1];
+    r.method = f[2];
+    r.task = f[3];
+    r.demo = f[4];
+    r.demo_index = static_cast<int>(whole(5, 0, 100000000));
+    r.perturb_m = real(6);
+    {
+      const std::string& t = f[7];
+      errno = 0;
+      char* end = nullptr;
+      r.seed = std::strtoull(t.c_str(), &end, 10);
+      if (t.empty() || t[0] < '0' || t[0] > '9' || end != t.c_str() + t.size() || errno == ERANGE ||
+          (t.size() > 1 && t[0] == '0'))
+        bad(7, "a seed (a decimal whole number)");
     }
+    r.success = flag(8);
+    r.success_end = flag(9);
+    r.first_success = whole(10, -1, 100000000);
+    r.steps = whole(11, 0, 100000000);
+    {
+      const std::string& t = f[12];
+      if (t.size() != 16 || t.find_first_not_of("0123456789abcdef") != std::string::npos) bad(12, "16 hex digits");
+      r.final_hash = std::stoull(t, nullptr, 16);
+    }
+    r.perturb_achieved_m = real(13);
+    r.perturb_redraws = static_cast<int>(whole(14, 0, 100000000));
+    if (r.success != (r.first_success >= 0)) Fail(at, "columns success and first_success disagree");
+    out.push_back(r);
   }
   return out;
 }

@@ -261,3 +261,95 @@ TEST_CASE("issue 16: model.json and config.json are sealed: a one-digit edit is 
   INFO(back.err);
   CHECK(back.exit_code == 0);
 }
+
+TEST_CASE("issue 16: pg-eval --merge combines only parts of one evaluation, every job once and valid",
+          "[hardening16]") {
+  test::TempDir dir;
+  const std::string expert = (dir.path / "expert.h5").string();
+  const auto c = test::Run(std::string(PG_COLLECT_EXE) + " expert --demos 0 --val 0 --test 1 --seed 4 --threads 2 --out " +
+                           expert);
+  INFO(c.err);
+  REQUIRE(c.exit_code == 0);
+  const std::string common = " --models builtin:random builtin:replay --tasks " + expert +
+                             " --only open_drawer,close_drawer --levels 0 0.1 --threads 1";
+  auto part = [&](const std::string& exe, const std::string& name, const std::string& extra) {
+    const std::string p = (dir.path / name).string();
+    const std::string horizon = extra.find("--horizon") == std::string::npos ? " --horizon 30" : "";
+    const auto r = test::Run(exe + common + horizon + extra + " --out " + p);
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    return p;
+  };
+  const std::string s0 = part(kEval, "s0", " --shard 0/2"), s1 = part(kEval, "s1", " --shard 1/2");
+  const std::string m = (dir.path / "m").string();
+  const auto ok = test::Run(kEval + " --merge " + s0 + " " + s1 + " --out " + m);
+  INFO(ok.err);
+  REQUIRE(ok.exit_code == 0);
+  // Parts of other evaluations: another seed, horizon, action mode, a pg-robustness part, other shards.
+  Refused(kEval, "--merge " + s0 + " " + part(kEval, "seed", " --shard 1/2 --seed 5") + " --out " + m, {"key 'seed'"});
+  Refused(kEval, "--merge " + s0 + " " + part(kEval, "hor", " --shard 1/2 --horizon 31") + " --out " + m, {"key 'horizon'"});
+  Refused(kEval, "--merge " + s0 + " " + part(kEval, "am", " --shard 1/2 --action-mode") + " --out " + m, {"key 'action_mode'"});
+  Refused(kEval, "--merge " + s0 + " " + part(kRobust, "rob", " --shard 1/2") + " --out " + m, {"key 'command'"});
+  Refused(kEval, "--merge " + s0 + " " + part(kEval, "s13", " --shard 1/3") + " --out " + m, {"key 'shards'"});
+  Refused(kEval, "--merge " + s0 + " " + s0 + " --out " + m, {"appears twice"});
+  Refused(kEval, "--merge " + s0 + " --out " + m, {"missing"});
+  // --out equal to or inside an input.
+  Refused(kEval, "--merge " + s0 + " " + s1 + " --out " + s0, {"--out", "is the input"});
+  Refused(kEval, "--merge " + s0 + " " + s1 + " --out " + s1 + "/sub", {"--out", "inside the input"});
+  fs::create_directories(dir.path / "model");
+  Refused(kEval, "--models " + (dir.path / "model").string() + " --tasks " + expert + " --out " + (dir.path / "model").string(),
+          {"--out", "is the input"});
+  CHECK_FALSE(fs::exists(s1 + "/sub"));
+  // Hand-edited records of a part.
+  const std::string rp = s1 + "/records.csv", good = test::ReadBytes(rp);
+  std::vector<std::string> lines;
+  {
+    std::istringstream in(good);
+    for (std::string l; std::getline(in, l);) lines.push_back(l);
+  }
+  REQUIRE(lines.size() >= 3);
+  auto with = [&](size_t row, int col, const std::string& value) {
+    std::vector<std::string> f;
+    std::stringstream ss(lines[row]);
+    for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+    REQUIRE(f.size() == 15);
+    f[static_cast<size_t>(col)] = value;
+    std::string t;
+    for (size_t i = 0; i < lines.size(); ++i) {
+      std::string l = lines[i];
+      if (i == row) {
+        l.clear();
+        for (size_t k = 0; k < f.size(); ++k) l += (k ? "," : "") + f[k];
+      }
+      t += l + "\n";
+    }
+    test::WriteBytes(rp, t);
+  };
+  const std::string merge = "--merge " + s0 + " " + s1 + " --out " + m;
+  with(1, 8, "2");
+  Refused(kEval, merge, {rp + ":2", "column success"});
+  with(1, 0, "1x");
+  Refused(kEval, merge, {rp + ":2", "column job"});
+  with(1, 0, "99999");
+  Refused(kEval, merge, {rp, "out of range"});
+  with(1, 6, "nan");
+  Refused(kEval, merge, {rp + ":2", "column perturb_m"});
+  with(1, 6, "0.3");
+  Refused(kEval, merge, {rp, "is not the job's level"});
+  with(1, 2, "lmp");
+  Refused(kEval, merge, {rp, "is not model"});
+  with(1, 1, "runs/phantom");
+  Refused(kEval, merge, {rp, "is not model"});
+  with(1, 2, "\x1b[31mred");
+  const auto esc = test::Run(kEval + " " + merge);
+  CHECK(esc.exit_code == 2);
+  CHECK(esc.err.find('\x1b') == std::string::npos);
+  // A dropped row: the total is checked.
+  std::string dropped;
+  for (size_t i = 0; i < lines.size(); ++i)
+    if (i != 2) dropped += lines[i] + "\n";
+  test::WriteBytes(rp, dropped);
+  Refused(kEval, merge, {"--merge", "missing"});
+  test::WriteBytes(rp, good);
+  CHECK(test::Run(kEval + " " + merge).exit_code == 0);
+}
