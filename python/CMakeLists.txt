@@ -53,7 +53,7 @@ if(PG_BUILD_TESTS)
     "PG_SOURCE_DIR=${PROJECT_SOURCE_DIR}" "PG_TRAIN_EXE=$<TARGET_FILE:pg-train>" "PG_COLLECT_EXE=$<TARGET_FILE:pg-collect>"
     "PG_EVAL_EXE=$<TARGET_FILE:pg-eval>"
     "PG_POLICY_ACTIONS_EXE=$<TARGET_FILE:pg_policy_actions>")
-  foreach(t env rollout dataset policy eval render)
+  foreach(t env rollout dataset policy eval render example)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${t}.py)
       add_test(NAME python_${t} COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${t}.py)
       set_tests_properties(python_${t} PROPERTIES ENVIRONMENT "${PG_PY_ENV}" TIMEOUT 300)

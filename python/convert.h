@@ -98,6 +98,7 @@ bool IsTrainedPolicy(const py::handle& policy);
 std::string PolicyDir(const py::handle& policy);
 // A PolicyFactory over a Python policy (an object with act(obs) and optionally reset(goal, seed),
 // or a callable obs -> action), borrowed: the caller keeps it alive while the factory is used.
+// Each policy made holds its own deep copy of an object with reset() (sim.cpp: PythonPolicy).
 std::shared_ptr<rollout::PolicyFactory> PythonFactory(PyObject* policy);
 // Any of the above (TypeError otherwise).
 std::shared_ptr<rollout::PolicyFactory> AnyFactory(const py::object& policy);

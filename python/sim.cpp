@@ -220,26 +220,33 @@ py::list Rollout(const py::sequence& states, const py::sequence& actions, int th
 }
 
 // A Python object as a rollout::Policy: reset(goal, seed) (if it has one) and act(obs) or a plain
-// callable obs -> action. Every call takes the GIL; the object is borrowed (the caller's
-// arguments keep it alive), so worker threads never touch its reference count.
+// callable obs -> action. Every call takes the GIL. An object with reset() has per-episode state,
+// so every worker gets its own copy (copy.deepcopy): the results do not depend on the thread
+// count. A plain callable is shared.
 class PythonPolicy : public rollout::Policy {
  public:
-  explicit PythonPolicy(PyObject* obj) : obj_(obj) {}
+  explicit PythonPolicy(PyObject* obj) {
+    py::gil_scoped_acquire gil;
+    py::handle h(obj);
+    obj_ = py::hasattr(h, "reset") ? py::module_::import("copy").attr("deepcopy")(h) : py::reinterpret_borrow<py::object>(h);
+  }
+  ~PythonPolicy() override {
+    py::gil_scoped_acquire gil;
+    obj_ = py::object();
+  }
   void Reset(const rollout::Goal& goal, uint64_t seed) override {
     py::gil_scoped_acquire gil;
-    py::handle h(obj_);
-    if (py::hasattr(h, "reset")) h.attr("reset")(py::arg("goal") = StateArray(goal.obs), py::arg("seed") = seed);
+    if (py::hasattr(obj_, "reset")) obj_.attr("reset")(py::arg("goal") = StateArray(goal.obs), py::arg("seed") = seed);
   }
   robot::Action Act(const rollout::Observation& obs) override {
     py::gil_scoped_acquire gil;
-    py::handle h(obj_);
-    py::object a = py::hasattr(h, "act") ? h.attr("act")(StateArray(obs)) : h(StateArray(obs));
+    py::object a = py::hasattr(obj_, "act") ? obj_.attr("act")(StateArray(obs)) : obj_(StateArray(obs));
     return ToVector<robot::kActionDim>(a, "the policy's action");
   }
   std::string name() const override { return "python"; }
 
  private:
-  PyObject* obj_;
+  py::object obj_;
 };
 
 // Closed-loop rollouts of a trained policy: the episode loop of collection and evaluation

@@ -32,10 +32,10 @@ def rollout(states, actions=None, threads=1, *, policy=None, goals=None, seeds=N
       start), reset seed seeds[i] (default i) and, with `task`, the task's checker (the task is
       also the policy's, for BC and Multitask BC); stop_on_success ends at success. The policy is
       a playground.Policy (load_policy: C++ throughout, one copy per thread), or any Python object
-      with act(obs) -> action (and optionally reset(goal, seed)), or a callable obs -> action;
-      Python policies are called with the GIL held, one call at a time, from the worker threads
-      (a stateful one shared by several threads is called in a timing-dependent order: use
-      threads=1 for it).
+      with act(obs) -> action (and optionally reset(goal, seed)), or a callable obs -> action.
+      Python policies are called with the GIL held from the worker threads; each worker gets its
+      own copy (copy.deepcopy) of an object with reset(), so results do not depend on the thread
+      count (the object passed in is not called itself); a plain callable is shared.
 
     Returns one dict per rollout, in input order: "obs" ((T_i + 1) x 22: the state before each
     action and after the last), "state" (the final state's bytes), "state_hash"; open loop also

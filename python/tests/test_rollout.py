@@ -116,11 +116,17 @@ class RolloutTest(unittest.TestCase):
                 self.n += 1
                 return self.goal[:8] + step * self.n
 
+            def __init__(self):
+                self.n = 0
+
         c = Counter()
-        r = playground.rollout(starts[:1], policy=c, seeds=[9], horizon=4, task="open_drawer")
-        self.assertEqual((c.seed, c.n), (9, 4))
-        np.testing.assert_array_equal(r[0]["actions"][3], c.goal[:8] + 4 * step)
-        self.assertFalse(r[0]["success"])
+        one = playground.rollout(starts, policy=c, seeds=[9, 8, 7], horizon=4, task="open_drawer", threads=1)
+        two = playground.rollout(starts, policy=c, seeds=[9, 8, 7], horizon=4, task="open_drawer", threads=2)
+        self.assertEqual(c.n, 0)  # the workers act on copies
+        for i in range(3):
+            self.assertEqual(one[i]["actions"].tobytes(), two[i]["actions"].tobytes())
+            np.testing.assert_array_equal(one[i]["actions"][3], one[i]["obs"][0][:8] + 4 * step)  # goal = start
+        self.assertFalse(one[0]["success"])
 
         def boom(obs):
             raise ZeroDivisionError("boom")
