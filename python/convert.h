@@ -54,9 +54,11 @@ std::array<double, N> ToVector(const py::handle& x, const char* what, bool finit
 inline std::vector<uint8_t> ToBytes(const py::handle& x, const char* what) {
   if (!py::isinstance<py::bytes>(x) && !py::isinstance<py::bytearray>(x) && !py::isinstance<py::memoryview>(x))
     throw py::value_error(std::string(what) + " must be bytes (from get_state() or a dataset keyframe)");
-  const std::string s = py::isinstance<py::bytes>(x) ? std::string(py::reinterpret_borrow<py::bytes>(x))
-                                                     : std::string(py::bytes(py::reinterpret_borrow<py::object>(x)));
-  return std::vector<uint8_t>(s.begin(), s.end());
+  PyObject* b = PyBytes_FromObject(x.ptr());  // bytes as is; a bytearray or memoryview copied
+  if (!b) throw py::error_already_set();
+  const auto owner = py::reinterpret_steal<py::object>(b);
+  const auto* data = reinterpret_cast<const uint8_t*>(PyBytes_AS_STRING(b));
+  return std::vector<uint8_t>(data, data + PyBytes_GET_SIZE(b));
 }
 
 inline py::bytes FromBytes(const std::vector<uint8_t>& b) {

@@ -123,8 +123,15 @@ class Env:
         if "goal" in options:
             goal = _core.check_state(options["goal"], "options['goal']")
         perturb = None
-        if options.get("perturb"):
-            perturb = self._sim.perturb(float(options["perturb"]), _core.sub_seed(episode_seed, 2, 0))
+        if "perturb" in options:
+            try:
+                metres = float(options["perturb"])
+            except (TypeError, ValueError):
+                metres = float("nan")
+            if not 0 <= metres <= 1:
+                raise ValueError(f"reset option 'perturb' must be a distance in [0, 1] m, got {options['perturb']!r}")
+            if metres > 0:
+                perturb = self._sim.perturb(metres, _core.sub_seed(episode_seed, 2, 0))
         self._start = self._sim.observe()
         self._goal = self._start.copy() if goal is None else goal
         self._elapsed = 0

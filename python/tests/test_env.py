@@ -145,6 +145,15 @@ class DeterminismTest(unittest.TestCase):
         o3, _ = env.reset(seed=10)
         self.assertNotEqual(o1.tobytes(), o3.tobytes())
 
+    def test_perturb_option(self):
+        env = playground.make("open_drawer")
+        base, _ = env.reset(seed=4)
+        a, info = env.reset(seed=4, options={"perturb": 0.1})
+        b, _ = env.reset(seed=4, options={"perturb": 0.1})
+        self.assertEqual(a.tobytes(), b.tobytes())
+        self.assertEqual(info["perturb"]["commanded_m"], 0.1)
+        self.assertAlmostEqual(float(np.linalg.norm(a[:3] - base[:3])), 0.1, delta=0.02)
+
     def test_set_state_round_trip_steps_bit_identically(self):
         env = playground.make(seed=2)
         env.reset(seed=2)
@@ -220,6 +229,8 @@ class BadInputTest(unittest.TestCase):
         with self.assertRaises(ValueError):
             self.env.step(a)
         self.assertEqual(self.env.get_state(), before)  # nothing reached the physics
+        self.env.set_state(bytearray(before))  # any bytes-like state
+        self.env.set_state(memoryview(before))
         self.env.step(list(self.obs[:8]))  # a list is an array-like action
 
     def test_bad_states(self):
@@ -238,6 +249,10 @@ class BadInputTest(unittest.TestCase):
             self.env.reset(options={"colour": 1})
         with self.assertRaisesRegex(ValueError, "seed"):
             self.env.reset(seed=-1)
+        with self.assertRaisesRegex(ValueError, "perturb"):
+            self.env.reset(options={"perturb": -0.1})
+        with self.assertRaisesRegex(ValueError, "perturb"):
+            self.env.reset(options={"perturb": "far"})
         with self.assertRaisesRegex(ValueError, "grasp_lift"):  # the message lists the names
             playground.make("fly")
         with self.assertRaises(ValueError):
