@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <set>
 #include <sstream>
 
@@ -15,6 +16,7 @@
 #include "apps/cli.h"
 #include "apps/common.h"
 #include "core/error.h"
+#include "core/dir_lock.h"
 #include "core/hash.h"
 #include "core/json_file.h"
 #include "learning/data.h"
@@ -388,6 +390,11 @@ int EvalMain(int argc, char** argv) {
     }
   }
 
+  // One writer per output directory, locked before anything is read (--job writes nothing).
+  fs::create_directories(o.out);
+  std::unique_ptr<DirLock> lock;
+  if (o.job < 0) lock = std::make_unique<DirLock>(o.out);
+
   if (!o.merge.empty()) {
     // Parts of one evaluation only: the same identity (models by content, task set by hash, split,
     // seed, horizon, policy options, levels, app, number of shards), every job exactly once, every
@@ -458,7 +465,6 @@ int EvalMain(int argc, char** argv) {
                           " jobs (job " + std::to_string(missing) + " is missing)");
     }
     const std::string config = ReadJsonText(o.merge[0] + "/config.json");
-    fs::create_directories(o.out);
     WriteFileAtomic(o.out + "/models.json", models_json);
     WriteFileAtomic(o.out + "/records.csv", eval::RecordsCsv(all));
     WriteFileAtomic(o.out + "/config.json", config);
@@ -498,7 +504,6 @@ int EvalMain(int argc, char** argv) {
     render::EnvCamera cam(model, image);
     for (auto& inst : instances) cam.Render(inst.final, &inst.goal_obs);
   }
-  fs::create_directories(o.out);
   const eval::CameraFactory camera = [model](int size) { return std::make_unique<render::EnvCamera>(model, size); };
   const std::string config = ConfigJson(o, infos, HexDigest(learning::FileHash(o.tasks)), instances.size());
 

@@ -11,6 +11,7 @@ add_library(pg_core
   hash.cpp
   json.cpp
   json_file.cpp
+  dir_lock.cpp
   files.cpp
   ${PG_GIT_CPP})
 add_dependencies(pg_core pg_git_hash)

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/build_info.h"
+#include "core/dir_lock.h"
 #include "core/error.h"
 #include "core/files.h"
 #include "core/hash.h"
@@ -384,7 +385,9 @@ Resolved ReadRunConfig(const std::string& dir) {
 void Train(const TrainOptions& in) {
   Resolved r;
   const bool resume = !in.resume.empty();
+  std::unique_ptr<DirLock> lock;  // one writer per run directory, held to the end
   if (resume) {
+    lock = std::make_unique<DirLock>(in.resume);
     r = ReadRunConfig(in.resume);
     r.o.quiet = in.quiet;
   } else {
@@ -423,6 +426,9 @@ void Train(const TrainOptions& in) {
     }
   if (!resume) {
     fs::create_directories(o.out);
+    lock = std::make_unique<DirLock>(o.out);
+    // Checked again under the lock: another pg-train may have started on it since.
+    if (!fs::is_empty(o.out)) Fail(o.out, "already exists and is not empty (use --resume " + o.out + " to continue it)");
     nlohmann::ordered_json j;
     j["method"] = MethodName(o.method);
     j["obs"] = ObsName(o.obs);

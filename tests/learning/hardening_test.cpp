@@ -3,6 +3,10 @@
 // line), exit code 2, nothing written where it must not be.
 #include <catch2/catch.hpp>
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <filesystem>
 #include <sstream>
 
@@ -352,4 +356,37 @@ TEST_CASE("issue 16: pg-eval --merge combines only parts of one evaluation, ever
   Refused(kEval, merge, {"--merge", "missing"});
   test::WriteBytes(rp, good);
   CHECK(test::Run(kEval + " " + merge).exit_code == 0);
+}
+
+TEST_CASE("issue 16: a run or output directory has one writer at a time (flock)", "[hardening16]") {
+  test::TempDir dir;
+  const std::string play = (dir.path / "play.h5").string(), cfg = (dir.path / "tiny.json").string();
+  test::WriteTinyPlay(play, 4, 100);
+  test::WriteBytes(cfg, test::TinyConfigJson(false));
+  const std::string out = (dir.path / "run").string();
+  const std::string fresh = kTrain + " --method gcbc --data " + play + " --steps 4 --threads 1 --config " + cfg + " --out ";
+  // This process holds the lock a writer would hold.
+  auto hold = [](const std::string& d) {
+    const int fd = ::open(d.c_str(), O_RDONLY | O_DIRECTORY);
+    REQUIRE(fd >= 0);
+    REQUIRE(::flock(fd, LOCK_EX | LOCK_NB) == 0);
+    return fd;
+  };
+  fs::create_directories(out);
+  int fd = hold(out);
+  Refused(fresh, out, {out, "another process is writing"});
+  CHECK(fs::is_empty(out));
+  ::close(fd);
+  const auto ok = test::Run(fresh + out);
+  INFO(ok.err);
+  REQUIRE(ok.exit_code == 0);
+  fd = hold(out);
+  Refused(kTrain, "--resume " + out, {out, "another process is writing"});
+  const std::string e = (dir.path / "e").string();
+  fs::create_directories(e);
+  const int fe = hold(e);
+  Refused(kEval, "--models builtin:replay --tasks " + play + " --out " + e, {e, "another process is writing"});
+  ::close(fe);
+  ::close(fd);
+  CHECK(test::Run(kTrain + " --resume " + out).exit_code == 0);
 }
