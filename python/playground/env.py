@@ -100,6 +100,18 @@ class Env:
         unknown = sorted(set(options) - set(_OPTIONS))
         if unknown:
             raise ValueError(f"unknown reset option(s) {unknown}; known: {list(_OPTIONS)}")
+        # Everything is checked before the simulator is touched.
+        metres = 0.0
+        if "perturb" in options:
+            try:
+                metres = float(options["perturb"])
+            except (TypeError, ValueError):
+                metres = float("nan")
+            if not 0 <= metres <= 1:
+                raise ValueError(f"reset option 'perturb' must be a distance in [0, 1] m, got {options['perturb']!r}")
+        given_goal = _core.check_state(options["goal"], "options['goal']") if "goal" in options else None
+        if "demo" in options and "state" in options:
+            raise ValueError("reset options 'demo' and 'state' exclude each other")
         if seed is not None:
             if not isinstance(seed, (int, np.integer)) or isinstance(seed, bool) or seed < 0:
                 raise ValueError(f"seed must be a non-negative integer, got {seed!r}")
@@ -110,8 +122,6 @@ class Env:
         self._np_random = np.random.default_rng(episode_seed)
         self._episode_task = self.task
         goal = None
-        if "demo" in options and "state" in options:
-            raise ValueError("reset options 'demo' and 'state' exclude each other")
         if "demo" in options:
             goal = self._reset_demo(options["demo"])
         elif "state" in options:
@@ -120,23 +130,17 @@ class Env:
             goal = self._sim.reset_task(self.task, episode_seed)
         else:
             self._sim.reset_initial(episode_seed)
-        if "goal" in options:
-            goal = _core.check_state(options["goal"], "options['goal']")
-        perturb = None
-        if "perturb" in options:
-            try:
-                metres = float(options["perturb"])
-            except (TypeError, ValueError):
-                metres = float("nan")
-            if not 0 <= metres <= 1:
-                raise ValueError(f"reset option 'perturb' must be a distance in [0, 1] m, got {options['perturb']!r}")
-            if metres > 0:
-                perturb = self._sim.perturb(metres, _core.sub_seed(episode_seed, 2, 0))
+        if given_goal is not None:
+            goal = given_goal
+        # The checker's start is taken before the perturbation (rollout/episode.h, as pg-robustness).
         self._start = self._sim.observe()
+        perturb = None
+        if metres > 0:
+            perturb = self._sim.perturb(metres, _core.sub_seed(episode_seed, 2, 0))
         self._goal = self._start.copy() if goal is None else goal
         self._elapsed = 0
         self._started = True
-        state = self._start
+        state = self._sim.observe() if perturb is not None else self._start
         info = {"step": 0, "seed": episode_seed}
         if self._episode_task is not None:
             info["task"] = _core.task_names()[self._episode_task]

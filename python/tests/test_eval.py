@@ -79,6 +79,20 @@ class EvaluateTest(unittest.TestCase):
         again = playground.evaluate(p, EXPERT, "test", horizon=20, levels=[0.0, 0.05], threads=1)
         self.assertEqual([r["final_hash"] for r in again], [r["final_hash"] for r in ours])
 
+    def test_env_reproduces_a_perturbed_record(self):
+        """reset(seed=record seed, options={demo, perturb}) + the demo's actions = pg-robustness's
+        builtin:replay rollout at that level (same perturbation, same final state)."""
+        records = playground.evaluate("builtin:replay", EXPERT, "test", levels=[0.05], threads=2)
+        env = playground.make(max_episode_steps=1000)
+        with playground.Dataset(EXPERT) as ds:
+            for r in records[:4]:
+                obs, info = env.reset(seed=r["seed"], options={"demo": (ds, r["demo"]), "perturb": 0.05})
+                self.assertEqual(info["perturb"]["redraws"], r["perturb_redraws"])
+                self.assertEqual(info["perturb"]["achieved_m"], r["perturb_achieved_m"])
+                successes = [env.step(a)[4]["success"] for a in ds[r["demo"]]["actions"]]
+                self.assertEqual(env.state_hash(), r["final_hash"], r["task"])
+                self.assertEqual(any(successes), r["success"])
+
     def test_python_policy(self):
         def hold(obs):
             return obs[:8]
