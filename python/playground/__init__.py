@@ -9,12 +9,14 @@ the bits are the apps': the same seed gives the same bytes, get_state()/set_stat
 exactly, and rollout() gives the same results for every thread count. docs/python.md has the API.
 """
 from . import _core
-from ._core import Dataset, Policy, import_h5, initial_state, load_policy
+import numpy as _np
+
+from ._core import Dataset, Policy, import_h5, initial_state, load_policy, sub_seed
 from .env import Env, make
 from .spaces import Box
 
 __all__ = ["Box", "Dataset", "Env", "Policy", "import_h5", "evaluate", "initial_state", "load_policy", "make", "rollout",
-           "task_names"]
+           "sub_seed", "task_names", "windows"]
 
 
 def task_names():
@@ -72,3 +74,24 @@ def evaluate(policy, tasks_file, split="test", seed=0, horizon=300, levels=(0.0,
         policy = load_policy(policy, threads=1)
     return _core.evaluate(policy, str(tasks_file), split, int(seed), int(horizon), [float(x) for x in levels],
                           int(threads), bool(stop_on_success))
+
+
+def windows(episode, length, stride=1):
+    """Windows of `length` steps (the paper's kappa) of an episode from Dataset: "states"
+    (W x length x 22: obs and lamps), "actions" (W x length x 8), "goals" (W x 22: the state after
+    each window's last action, what Play-GCBC and Play-LMP relabel as the goal) and "starts" (W:
+    the first step of each window). Read-only views where numpy allows; W = 0 if the episode is
+    shorter than length + 1 steps."""
+    length, stride = int(length), int(stride)
+    if length < 1 or stride < 1:
+        raise ValueError("windows: length and stride must be >= 1")
+    states = _np.hstack([episode["obs"], episode["lights"].astype(_np.float64)])
+    n = len(states)
+    starts = _np.arange(0, max(0, n - length), stride)
+    view = _np.lib.stride_tricks.sliding_window_view
+    if len(starts) == 0:
+        return {"states": _np.zeros((0, length, 22)), "actions": _np.zeros((0, length, 8)),
+                "goals": _np.zeros((0, 22)), "starts": starts}
+    s = view(states, (length, 22))[:, 0][starts]
+    a = view(episode["actions"], (length, 8))[:, 0][starts]
+    return {"states": s, "actions": a, "goals": states[starts + length], "starts": starts}

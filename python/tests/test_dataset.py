@@ -129,6 +129,23 @@ class DatasetTest(unittest.TestCase):
         with self.assertRaisesRegex(RuntimeError, "closed"):
             ds.episodes
 
+    def test_windows(self):
+        with playground.Dataset(PLAY) as ds:
+            ep = ds[0]
+        w = playground.windows(ep, 32, stride=10)
+        n = ep["num_samples"]
+        self.assertEqual(w["states"].shape, (len(range(0, n - 32, 10)), 32, 22))
+        self.assertEqual(w["actions"].shape[1:], (32, 8))
+        k = 3
+        t = w["starts"][k]
+        np.testing.assert_array_equal(w["states"][k][:, :19], ep["obs"][t:t + 32])
+        np.testing.assert_array_equal(w["states"][k][:, 19:], ep["lights"][t:t + 32])
+        np.testing.assert_array_equal(w["actions"][k], ep["actions"][t:t + 32])
+        np.testing.assert_array_equal(w["goals"][k][:19], ep["obs"][t + 32])
+        self.assertEqual(len(playground.windows(ep, n)["starts"]), 0)
+        with self.assertRaises(ValueError):
+            playground.windows(ep, 0)
+
     def test_import_h5(self):
         """A file edited with h5py is unsealed: refused until imported, then read as before."""
         tmp = tempfile.mkdtemp()
