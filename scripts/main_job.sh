@@ -2,8 +2,11 @@
 # The main job: the paper's experiment end to end on the built-in default — collect play and
 # expert data, train Play-LMP, Play-GCBC, BC (18 policies) and Multitask BC, evaluate them on the
 # 18 tasks (held-out test demos), run the robustness sweep to 0.4 m, print the paper-style table
-# and write the plots. Every stage writes into OUT and is skipped when its output is already
-# there, so a killed run continues where it stopped (training resumes from its checkpoint).
+# and write the plots. Every stage writes into OUT and is skipped when its marker says it was
+# completed (OUT/.stages/STAGE.done, written after all its outputs; a trained model: DIR/done), so a
+# killed run continues where it stopped (training resumes from its checkpoint). The settings are
+# recorded in OUT/.stages/settings: a rerun with other settings is refused (use another --out or
+# remove OUT), as is an OUT with outputs but no markers. SIGTERM/SIGINT stop every job it started.
 #
 #   scripts/main_job.sh [--full] [--out DIR] [--threads N]
 #
@@ -15,6 +18,20 @@
 #          (30/60/90/180 min).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# A signal stops every job this script started: the training lanes (each forwards TERM to its
+# pg-train) and the stage command running (started in the background and waited for, so the trap
+# runs at once). Not `kill 0`: that would also hit a caller sharing our process group.
+stop_jobs() {
+  trap - TERM INT
+  echo "main_job.sh: stopped by a signal: stopping its jobs" >&2
+  local p
+  for p in $(jobs -p); do kill -TERM "$p" 2>/dev/null || true; done
+  wait 2>/dev/null || true
+  exit "$1"
+}
+trap 'stop_jobs 143' TERM
+trap 'stop_jobs 130' INT
+run() { "$@" & wait $!; }  # a stage command, interruptible by the trap
 full=0
 out=""
 threads=2
@@ -23,7 +40,7 @@ while [ $# -gt 0 ]; do
     --full) full=1 ;;
     --out) out="$2"; shift ;;
     --threads) threads="$2"; shift ;;
-    -h|--help) sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "main_job.sh: error: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift
@@ -44,6 +61,27 @@ fi
 # protocol of pg-eval): the weights with the best validation success are the model.
 val_every_play=${PG_VAL_EVERY_PLAY:-2500}; val_every_bc=${PG_VAL_EVERY_BC:-500}; val_every_mtbc=${PG_VAL_EVERY_MTBC:-2000}
 mkdir -p "$out"
+# What the results depend on (not --threads: datasets, models and evaluations are the same for
+# every thread count). A stage is done only through its marker; other settings are refused.
+marks=$out/.stages
+settings="full=$full play_minutes=$play_min demos=$demos/$val/$test steps=$steps_lmp/$steps_gcbc/$steps_bc/$steps_mtbc seeds=$seeds levels=$levels ablation=$ablation val_every=$val_every_play/$val_every_bc/$val_every_mtbc"
+if [ -f "$marks/settings" ]; then
+  if [ "$(cat "$marks/settings")" != "$settings" ]; then
+    echo "main_job.sh: error: $out was made with other settings ($(cat "$marks/settings")), not ($settings): use another --out or remove $out" >&2
+    exit 2
+  fi
+else
+  for f in play.h5 expert.h5 models eval latent robustness ablation; do
+    if [ -e "$out/$f" ]; then
+      echo "main_job.sh: error: $out/$f exists but $out has no stage markers ($marks/settings): made by an older main_job.sh or by hand; use another --out or remove $out" >&2
+      exit 2
+    fi
+  done
+  mkdir -p "$marks"
+  printf '%s\n' "$settings" > "$marks/settings.tmp.$$" && mv -f "$marks/settings.tmp.$$" "$marks/settings"
+fi
+done_mark() { [ -f "$marks/$1.done" ]; }  # whether stage $1 completed (all its outputs written)
+mark_done() { printf '%s\n' "$settings" > "$marks/$1.done.tmp.$$" && mv -f "$marks/$1.done.tmp.$$" "$marks/$1.done"; }
 t0=$(date +%s)
 stage_names=(); stage_starts=()
 stage() {
@@ -59,9 +97,9 @@ cat > "$out/main_job.json" <<JSON
 JSON
 
 stage "collect: $play_min minutes of play"
-[ -f "$out/play.h5" ] || $B/pg-collect play --minutes "$play_min" --seed 1 --threads "$threads" --out "$out/play.h5"
+done_mark collect_play || { run $B/pg-collect play --minutes "$play_min" --seed 1 --threads "$threads" --out "$out/play.h5"; mark_done collect_play; }
 stage "collect: expert demos ($demos train / $val val / $test test per task)"
-[ -f "$out/expert.h5" ] || $B/pg-collect expert --demos "$demos" --val "$val" --test "$test" --seed 1 --threads "$threads" --out "$out/expert.h5"
+done_mark collect_expert || { run $B/pg-collect expert --demos "$demos" --val "$val" --test "$test" --seed 1 --threads "$threads" --out "$out/expert.h5"; mark_done collect_expert; }
 
 # Training runs in $threads parallel lanes of one torch thread each: at these model sizes two
 # one-thread trainings do ~1.8x the work of one two-thread training (build/benchmarks/learning_bench:
@@ -96,7 +134,7 @@ run_queue() {  # runs the queued trainings, $threads at a time, with a progress 
       ( $cmd > "$dir.log" 2>&1 & c=$!; trap 'kill $c 2>/dev/null' TERM; wait $c && touch "$dir/done" ) &
       running+=("$!|$dir")
     done
-    sleep 10
+    run sleep 10  # (interruptible: a signal is handled at once)
     local still=()
     for i in "${running[@]}"; do
       dir=${i#*|}
@@ -127,15 +165,15 @@ stage "train: Play-LMP ($steps_lmp updates), Play-GCBC ($steps_gcbc), Multitask 
 run_queue
 
 stage "evaluate: 18 tasks, test split"
-[ -f "$out/eval/results.md" ] || $B/pg-eval --models "${models[@]}" --tasks "$out/expert.h5" --split test \
-    --threads "$threads" --video 1 --out "$out/eval" > /dev/null
+done_mark eval || { run $B/pg-eval --models "${models[@]}" --tasks "$out/expert.h5" --split test \
+    --threads "$threads" --video 1 --out "$out/eval" > /dev/null; mark_done eval; }
 stage "latent plans: t-SNE of 512 play windows and the validation demos (Play-LMP seed 1)"
-[ -f "$out/latent/latent.png" ] || $B/pg-plot latent --model "$out/models/lmp_s1" --play "$out/play.h5" --tasks "$out/expert.h5" \
-    --out "$out/latent" > /dev/null
+done_mark latent || { run $B/pg-plot latent --model "$out/models/lmp_s1" --play "$out/play.h5" --tasks "$out/expert.h5" \
+    --out "$out/latent" > /dev/null; mark_done latent; }
 stage "robustness: levels $levels m"
 rmodels=("$out/models/lmp_s1" "$out/models/gcbc_s1" "$out/models/bc_s1" "$out/models/mtbc_s1")
-[ -f "$out/robustness/results.md" ] || $B/pg-robustness --models "${rmodels[@]}" --tasks "$out/expert.h5" --split test \
-    --levels $levels --threads "$threads" --stop-on-success --out "$out/robustness" > /dev/null
+done_mark robustness || { run $B/pg-robustness --models "${rmodels[@]}" --tasks "$out/expert.h5" --split test \
+    --levels $levels --threads "$threads" --stop-on-success --out "$out/robustness" > /dev/null; mark_done robustness; }
 
 if [ -n "$ablation" ]; then
   stage "ablation: LMP and GCBC on the first $ablation minutes of play"
@@ -144,7 +182,7 @@ if [ -n "$ablation" ]; then
     [ "$m" = "$play_min" ] && continue  # the main models are the full-play point
     # Play is collected in independently seeded 10-minute slots: the first M minutes of the
     # 180-minute set are exactly what --minutes M with the same seed collects.
-    [ -f "$out/ablation/play_$m.h5" ] || $B/pg-collect play --minutes "$m" --seed 1 --threads "$threads" --out "$out/ablation/play_$m.h5"
+    done_mark "ablation_play_$m" || { run $B/pg-collect play --minutes "$m" --seed 1 --threads "$threads" --out "$out/ablation/play_$m.h5"; mark_done "ablation_play_$m"; }
     enqueue lmp "$out/ablation/play_$m.h5" "$steps_lmp" 1 "$out/ablation/lmp_$m"
     enqueue gcbc "$out/ablation/play_$m.h5" "$steps_gcbc" 1 "$out/ablation/gcbc_$m"
   done
@@ -156,11 +194,11 @@ if [ -n "$ablation" ]; then
     else
       l=$out/ablation/lmp_$m; g=$out/ablation/gcbc_$m
     fi
-    [ -f "$out/ablation/eval_$m/results.md" ] || $B/pg-eval --models "$l" "$g" \
-        --tasks "$out/expert.h5" --threads "$threads" --out "$out/ablation/eval_$m" > /dev/null
+    done_mark "ablation_eval_$m" || { run $B/pg-eval --models "$l" "$g" \
+        --tasks "$out/expert.h5" --threads "$threads" --out "$out/ablation/eval_$m" > /dev/null; mark_done "ablation_eval_$m"; }
     abl+=("$m=$out/ablation/eval_$m")
   done
-  [ -f "$out/ablation/ablation.png" ] || $B/pg-plot ablation --eval "${abl[@]}" --expert "$out/eval" --out "$out/ablation/ablation.png"
+  done_mark ablation_plot || { run $B/pg-plot ablation --eval "${abl[@]}" --expert "$out/eval" --out "$out/ablation/ablation.png"; mark_done ablation_plot; }
 fi
 
 stage "done in $(( $(date +%s) - t0 )) s: $out/eval/results.md, $out/robustness/robustness.png"

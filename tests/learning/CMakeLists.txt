@@ -19,3 +19,7 @@ target_compile_definitions(test_learning_hardening PRIVATE ${PG_TEST_DEFS} PG_TR
 add_dependencies(test_learning_hardening pg-train pg-eval pg-robustness pg-plot)
 catch_discover_tests(test_learning_hardening TEST_PREFIX "test_learning_hardening: "
   PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
+
+# scripts/main_job.sh: settings markers and signal handling (no experiment is run).
+add_test(NAME main_job_markers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/main_job_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(main_job_markers PROPERTIES TIMEOUT 300)
