@@ -277,7 +277,26 @@ eval::LoadedModel LoadTrained(const std::string& dir, int threads, bool action_m
   }
   if (m.info.method != "lmp" && m.info.method != "gcbc" && m.info.method != "bc" && m.info.method != "mtbc")
     Fail(path, "key 'method': unknown method '" + m.info.method + "'");
-  if (m.info.input == "rgb" && m.info.image_size <= 0) m.info.image_size = 128;
+  if (m.info.input == "rgb" && m.info.image_size <= 0) {
+    // The image size travels with the model (model.json's img_h / img_w; bc: its task directories'):
+    // a 64x64 model used to be refused for "needing a 64x64 camera image" against an assumed 128.
+    std::vector<std::string> specs = {dir + "/model.json"};
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(dir, ec))
+      if (e.is_directory() && fs::exists(e.path() / "model.json")) specs.push_back((e.path() / "model.json").string());
+    for (const auto& sp : specs) {
+      if (!fs::exists(sp)) continue;
+      const auto mj = ReadJsonFile(sp);
+      auto size = [&](const char* k) -> int64_t {
+        return mj.contains(k) && mj.at(k).is_number_integer() ? mj.at(k).get<int64_t>() : -1;
+      };
+      const int64_t h = size("img_h"), w = size("img_w");
+      if (h != w || h <= 0 || h > 4096) Fail(sp, "keys 'img_h'/'img_w': expected a square image size in [1, 4096]");
+      if (m.info.image_size > 0 && m.info.image_size != h) Fail(sp, "key 'img_h': another image size than " + specs[0]);
+      m.info.image_size = static_cast<int>(h);
+    }
+    if (m.info.image_size <= 0) m.info.image_size = 128;
+  }
   m.info.label = eval::MethodLabel(m.info.method);
   m.info.labels = (m.info.method == "lmp" || m.info.method == "gcbc") ? "unlabeled" : "labeled";
   m.info.goal_conditioned = m.info.method == "lmp" || m.info.method == "gcbc";

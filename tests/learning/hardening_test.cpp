@@ -390,3 +390,25 @@ TEST_CASE("issue 16: a run or output directory has one writer at a time (flock)"
   ::close(fd);
   CHECK(test::Run(kTrain + " --resume " + out).exit_code == 0);
 }
+
+TEST_CASE("issue 16: the image size travels with an rgb model (a 64x64 model is evaluated with 64x64 images)",
+          "[hardening16]") {
+  test::TempDir dir;
+  const std::string play = (dir.path / "play.h5").string(), cfg = (dir.path / "tiny.json").string();
+  test::WriteTinyPlay(play, 4, 100, 64);
+  test::WriteBytes(cfg, test::TinyConfigJson(false));
+  const std::string out = (dir.path / "rgb").string();
+  const auto t = test::Run(kTrain + " --method gcbc --obs rgb --data " + play + " --steps 2 --threads 1 --out " + out +
+                           " --config " + cfg);
+  INFO(t.err);
+  REQUIRE(t.exit_code == 0);
+  const std::string expert = (dir.path / "expert.h5").string();
+  const auto c = test::Run(std::string(PG_COLLECT_EXE) + " expert --demos 0 --val 0 --test 1 --seed 4 --threads 2 --out " + expert);
+  INFO(c.err);
+  REQUIRE(c.exit_code == 0);
+  const auto r = test::Run(kEval + " --models " + out + " --tasks " + expert + " --only open_drawer --horizon 3 --threads 1 --out " +
+                           (dir.path / "e").string());
+  INFO(r.err);
+  CHECK(r.exit_code == 0);
+  CHECK(r.err.find("camera image") == std::string::npos);
+}
