@@ -51,7 +51,9 @@ class PgNet(nn.Module):
             self.vis_fc2 = nn.Linear(256, c["image_embed"])
         F_DIM, self.proprio = feature_dims(c)
         fd = F_DIM if obs == "state" else c["image_embed"] + self.proprio
-        gd = 0 if method in ("bc", "mtbc") else (F_DIM if obs == "state" else c["image_embed"])
+        self.goal_proprio = c.get("goal_proprio", 1)
+        g_state = F_DIM if self.goal_proprio else F_DIM - self.proprio
+        gd = 0 if method in ("bc", "mtbc") else (g_state if obs == "state" else c["image_embed"])
         pin = fd + gd + (c["z_dim"] if method == "lmp" else 0) + (NUM_TASKS if method == "mtbc" else 0)
         if method == "lmp":
             H = c["encoder_hidden"]
@@ -92,7 +94,9 @@ class PgNet(nn.Module):
         return torch.cat([e, z[..., : self.proprio]], -1)
 
     def goal(self, feat_last):
-        return feat_last if self.obs == "state" else feat_last[..., : self.c["image_embed"]]
+        if self.obs == "state":
+            return feat_last if self.goal_proprio else feat_last[..., self.proprio :]
+        return feat_last[..., : self.c["image_embed"]]
 
     def recognize(self, feats):
         H = self.c["encoder_hidden"]

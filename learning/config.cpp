@@ -67,7 +67,9 @@ void CommonFields(CommonConfig& c, std::vector<Field>& f) {
   D("adam_beta2", c.adam_beta2, 0.0, 0.999999);
   D("adam_eps", c.adam_eps, 1e-12, 1.0);
   D("grad_clip", c.grad_clip, 0.0, 1e6);
+  D("ema", c.ema, 0.0, 0.99999);
   I("policy_frames", c.policy_frames, 0, 1000);
+  D("static_keep", c.static_keep, 0.0, 1.0);
   I("cosine", c.cosine, 0, 1);
   D("lr_final", c.lr_final, 0.0, 1.0);
   I("policy_mlp", c.policy_mlp, 0, 1);
@@ -82,6 +84,7 @@ void CommonFields(CommonConfig& c, std::vector<Field>& f) {
   I("data_range", c.data_range, 0, 1);
   I("label_lead", c.label_lead, 0, 300);
   I("image_embed", c.image_embed, 1, 4096);
+  I("goal_proprio", c.goal_proprio, 0, 1);
   D("relative_pos", c.relative_pos, 0.0, 1.0);
   D("relative_rot", c.relative_rot, 0.0, 3.2);
   D("max_target_m", c.max_target_m, 0.0, 10.0);

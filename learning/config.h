@@ -33,10 +33,18 @@ struct CommonConfig {
   double lr = 1e-3;
   double adam_beta1 = 0.9, adam_beta2 = 0.999, adam_eps = 1e-8;
   double grad_clip = 1.0;  // global gradient norm; 0 = off
+  // Weights: with ema = d > 0 the model (validated and saved) is the exponential moving average
+  // of the weights over the updates (decay d per update); 0 = the last weights.
+  double ema = 0.0;
   // Samples: each window trains the policy on policy_frames steps drawn at random inside it (the
   // goal is the window's last step); 0 = on every step of the window (what a recurrent policy
   // needs). Many cheap independent samples per update beat long correlated windows on 2 cores.
   int policy_frames = 1;
+  // Play samples (lmp, gcbc): a sample whose scene (block, door, drawer, lamps) at its policy step
+  // already equals the goal's is kept with probability static_keep (else drawn again), so that
+  // more samples carry a goal the arm still has to bring about, as every evaluation goal does.
+  // 1 = uniform over windows.
+  double static_keep = 1.0;
   // Learning rate: cosine decay from lr to lr_final over the run's steps when cosine = 1.
   int cosine = 1;
   double lr_final = 1e-5;
@@ -72,6 +80,11 @@ struct CommonConfig {
   int data_range = 1;
   // Pixels (--obs rgb): conv encoder -> image embedding (the goal), proprioception concatenated.
   int image_embed = 64;
+  // Goal (lmp, gcbc, state): goal_proprio = 1 gives the goal's whole feature vector; 0 drops its
+  // proprioceptive part (end-effector pose, fingers: the first ProprioDim features), so the goal
+  // says what the scene should become, not where the arm happens to be at the window's end (the
+  // rgb goal is the image embedding only, as in the paper).
+  int goal_proprio = 1;
   // Action frame. With relative_pos / relative_rot > 0 the end-effector position (3) / orientation
   // (3) targets are learned relative to the current end-effector pose, over +-relative_pos m /
   // +-relative_rot rad (0.08 and 0.5 give 0.6 mm and 3.9 mrad bins); the fingers stay absolute.

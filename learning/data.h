@@ -59,6 +59,11 @@ int FeatureDim(const CommonConfig& c);
 int ProprioDim(const CommonConfig& c);
 void Featurize(const float* state, const CommonConfig& c, float* out);
 
+// Whether the scene (not the arm) differs between two 22-d states: the block moved by more than
+// 2 cm or turned by more than ~0.3 (a rotation-matrix entry), the door or drawer by more than 0.1
+// of its travel, or a lamp switched (CommonConfig::static_keep).
+bool SceneChanges(const float* a, const float* b);
+
 // Per-feature mean and standard deviation over the given episodes' states; a standard deviation
 // below 1e-6 (a constant column, e.g. a lamp never lit) is replaced by 1, any other is floored at
 // c.std_floor.

@@ -18,7 +18,9 @@ int NetSpec::feat_dim() const {
 }
 int NetSpec::goal_dim() const {
   if (!UsesPlay(method())) return 0;
-  return obs == ObsKind::kState ? FeatureDim(config.common()) : config.common().image_embed;
+  const CommonConfig& c = config.common();
+  if (obs != ObsKind::kState) return c.image_embed;
+  return c.goal_proprio ? FeatureDim(c) : FeatureDim(c) - ProprioDim(c);
 }
 int NetSpec::policy_in() const {
   int n = feat_dim() + goal_dim();
@@ -130,8 +132,9 @@ torch::Tensor NetImpl::Features(const torch::Tensor& states, const torch::Tensor
 }
 
 torch::Tensor NetImpl::Goal(const torch::Tensor& feat_last) {
-  if (spec_.obs == ObsKind::kState) return feat_last;
-  return feat_last.slice(-1, 0, spec_.config.common().image_embed);
+  const CommonConfig& c = spec_.config.common();
+  if (spec_.obs == ObsKind::kState) return c.goal_proprio ? feat_last : feat_last.slice(-1, ProprioDim(c));
+  return feat_last.slice(-1, 0, c.image_embed);
 }
 
 void NetImpl::Recognize(const torch::Tensor& feats, torch::Tensor* mu, torch::Tensor* logvar) {

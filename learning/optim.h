@@ -16,15 +16,29 @@ namespace pg::learning {
 struct Adam {
   std::vector<std::string> names;
   std::vector<torch::Tensor> params, m, v;
+  // With an EMA decay d > 0: the exponential moving average of the weights after every step
+  // (ema = d * ema + (1 - d) * params), started from the initial weights.
+  std::vector<torch::Tensor> ema;
   int64_t t = 0;
-  double lr, b1, b2, eps;
+  double lr, b1, b2, eps, ema_decay;
 
-  Adam(Net& net, const CommonConfig& c) : lr(c.lr), b1(c.adam_beta1), b2(c.adam_beta2), eps(c.adam_eps) {
+  Adam(Net& net, const CommonConfig& c)
+      : lr(c.lr), b1(c.adam_beta1), b2(c.adam_beta2), eps(c.adam_eps), ema_decay(c.ema) {
     for (auto& kv : net->named_parameters(true)) {
       names.push_back(kv.key());
       params.push_back(kv.value());
       m.push_back(torch::zeros_like(kv.value()));
       v.push_back(torch::zeros_like(kv.value()));
+      if (ema_decay > 0) ema.push_back(kv.value().detach().clone());
+    }
+  }
+  // Exchanges the weights with their EMA (no-op without one); twice restores them exactly.
+  void SwapEma() {
+    torch::NoGradGuard ng;
+    for (size_t i = 0; i < ema.size(); ++i) {
+      const torch::Tensor w = params[i].detach().clone();
+      params[i].copy_(ema[i]);
+      ema[i].copy_(w);
     }
   }
   void Step() {
@@ -40,6 +54,7 @@ struct Adam {
       const torch::Tensor denom = (v[i].sqrt() / std::sqrt(bc2)).add_(eps);
       params[i].addcdiv_(m[i], denom, -lr / bc1);
     }
+    for (size_t i = 0; i < ema.size(); ++i) ema[i].mul_(ema_decay).add_(params[i].detach(), 1.0 - ema_decay);
   }
 };
 

@@ -47,12 +47,24 @@ Drawn Draw(const std::vector<EpisodeData>& eps, const WindowSampler& ws, Rng& rn
   std::vector<Window> w(static_cast<size_t>(c.batch));
   std::vector<std::vector<int>> po(w.size());
   for (size_t i = 0; i < w.size(); ++i) {
-    w[i] = ws.Draw(rng, kappa);
-    // The policy's steps: every step before the goal, or policy_frames drawn among them.
-    if (c.policy_frames == 0) {
-      for (int t = 0; t + 1 < kappa; ++t) po[i].push_back(t);
-    } else {
-      for (int j = 0; j < c.policy_frames; ++j) po[i].push_back(static_cast<int>(rng.Below(static_cast<uint64_t>(kappa - 1))));
+    for (int tries = 0;; ++tries) {
+      w[i] = ws.Draw(rng, kappa);
+      po[i].clear();
+      // The policy's steps: every step before the goal, or policy_frames drawn among them.
+      if (c.policy_frames == 0) {
+        for (int t = 0; t + 1 < kappa; ++t) po[i].push_back(t);
+      } else {
+        for (int j = 0; j < c.policy_frames; ++j) po[i].push_back(static_cast<int>(rng.Below(static_cast<uint64_t>(kappa - 1))));
+      }
+      // static_keep < 1 (play methods): a sample whose scene is already the goal's at its
+      // (first) policy step is kept only with that probability, else drawn again.
+      // (After 100 draws the sample is kept: data without any change cannot loop forever.)
+      if (c.static_keep >= 1.0 || !UsesPlay(spec.method()) || tries >= 100) break;
+      const EpisodeData& e = eps[static_cast<size_t>(w[i].episode)];
+      if (SceneChanges(e.state.data() + (w[i].start + po[i].front()) * kStateDim,
+                       e.state.data() + (w[i].start + w[i].length - 1) * kStateDim))
+        break;
+      if (rng.Uniform(0.0, 1.0) < c.static_keep) break;
     }
   }
   const std::vector<int> ro = RecogOffsets(spec, kappa);
@@ -79,6 +91,7 @@ void WriteCheckpoint(const std::string& path, Net& net, const Adam& opt, int64_t
   for (size_t i = 0; i < opt.names.size(); ++i) {
     t.emplace_back("adam_m/" + opt.names[i], opt.m[i]);
     t.emplace_back("adam_v/" + opt.names[i], opt.v[i]);
+    if (!opt.ema.empty()) t.emplace_back("ema/" + opt.names[i], opt.ema[i]);
   }
   int64_t w[4];
   std::memcpy(w, rng.words().data(), sizeof w);
@@ -116,6 +129,11 @@ void ReadCheckpoint(const std::string& path, Net& net, Adam& opt, int64_t* step,
       auto it = m.find(pre + opt.names[i]);
       if (it == m.end() || it->second.sizes() != dst->sizes()) Fail(path, std::string("missing or misshapen ") + pre + opt.names[i]);
       dst->copy_(it->second);
+    }
+    if (!opt.ema.empty()) {
+      auto it = m.find("ema/" + opt.names[i]);
+      if (it == m.end() || it->second.sizes() != opt.ema[i].sizes()) Fail(path, "missing or misshapen ema/" + opt.names[i]);
+      opt.ema[i].copy_(it->second);
     }
   }
   for (const char* k : {"meta/step", "meta/adam_t", "meta/rng", "meta/seconds", "meta/metrics"})
@@ -254,7 +272,9 @@ void TrainOne(const Job& job, const AnyConfig& config, ObsKind obs, const TrainD
 
   const bool validating = opts.validate && opts.validate_every > 0;
   double best = validating ? ReadBestScore(job.dir) : -1;
+  // Validation and the saved models use the EMA weights when there is one (opt.SwapEma).
   auto validate = [&]() {
+    opt.SwapEma();
     net->eval();
     std::map<int, Net> nets;
     nets.emplace(job.task, net);
@@ -270,6 +290,7 @@ void TrainOne(const Job& job, const AnyConfig& config, ObsKind obs, const TrainD
       j["val_success"] = sr;
       WriteFileAtomic(job.dir + "/best/score.json", j.dump(2) + "\n");
     }
+    opt.SwapEma();
     return sr;
   };
 
@@ -317,6 +338,7 @@ void TrainOne(const Job& job, const AnyConfig& config, ObsKind obs, const TrainD
   WriteCheckpoint(ckpt, net, opt, step, rng, seconds(), metrics);
   WriteFileAtomic(job.dir + "/metrics.csv", metrics);
   DrawCurve(ReadMetricsCsv(metrics), job.label + " (" + std::to_string(steps) + " steps)", job.dir + "/curve.png");
+  opt.SwapEma();  // the saved weights are the EMA's (the checkpoint above keeps both)
   if (validating && fs::exists(job.dir + "/best/model.pt")) {
     // The best validated weights are the run's model; the last ones stay beside them.
     fs::create_directories(job.dir + "/last");

@@ -198,3 +198,27 @@ TEST_CASE("Label lead and the action range: pose labels from H steps later, bins
   const ActionRange whole = ComputeActionRange(orig, c);
   for (int k = 0; k < kActionDim; ++k) CHECK((whole.lo[k] == b.lo[k] && whole.hi[k] == b.hi[k]));
 }
+
+TEST_CASE("Scene change (static_keep): the block, door, drawer and lamps count, the arm does not") {
+  float a[kStateDim] = {};
+  a[0] = 0.1f, a[1] = -0.2f, a[2] = 0.7f, a[8] = 0.2f, a[9] = -0.1f, a[10] = 0.62f, a[14] = 0.5f, a[15] = 0.3f;
+  a[13] = 0.2f;  // block yaw
+  auto changed = [&](int k, float by) {
+    float b[kStateDim];
+    std::copy(a, a + kStateDim, b);
+    b[k] += by;
+    return SceneChanges(a, b);
+  };
+  CHECK_FALSE(SceneChanges(a, a));
+  CHECK_FALSE(changed(0, 0.2f));   // the arm moved 20 cm
+  CHECK_FALSE(changed(6, 0.03f));  // fingers
+  CHECK_FALSE(changed(8, 0.015f));
+  CHECK(changed(8, 0.025f));       // the block moved 2.5 cm
+  CHECK(changed(10, -0.03f));
+  CHECK_FALSE(changed(13, 0.1f));  // turned by 0.1 rad
+  CHECK(changed(13, 0.5f));
+  CHECK_FALSE(changed(14, 0.05f));
+  CHECK(changed(14, 0.2f));        // door
+  CHECK(changed(15, -0.2f));       // drawer
+  CHECK(changed(20, 1.0f));        // a lamp switched
+}

@@ -127,6 +127,42 @@ TEST_CASE("Same seed -> identical weights, another seed -> different, and save -
   CHECK(l1.kl.item<float>() == l2.kl.item<float>());
 }
 
+TEST_CASE("ema: training is unchanged, the saved weights are the average") {
+  Data& d = Shared();
+  auto run = [&](const std::string& name, const std::string& extra) {
+    const std::string cfg = (d.dir.path / (name + ".json")).string();
+    std::string j = TinyConfig(Method::kGcbc);
+    j.insert(j.rfind('}'), extra);
+    test::WriteBytes(cfg, j);
+    TrainOptions o;
+    o.method = Method::kGcbc;
+    o.data = d.play;
+    o.steps = 60;
+    o.seed = 2;
+    o.threads = 1;
+    o.out = (d.dir.path / name).string();
+    o.config_path = cfg;
+    o.checkpoint_every = 0;
+    o.quiet = true;
+    Train(o);
+    return o.out;
+  };
+  const std::string plain = run("ema_off", ""), avg = run("ema_on", ", \"ema\": 0.9");
+  // The metrics (losses of the trained weights, validation loss included) are identical ...
+  auto losses = [](const std::string& dir) {
+    std::vector<double> v;
+    for (const auto& p : ReadMetricsCsv(test::ReadBytes(dir + "/metrics.csv"))) {
+      v.push_back(p.loss);
+      v.push_back(std::isfinite(p.val) ? p.val : -1.0);
+    }
+    return v;
+  };
+  CHECK(losses(plain) == losses(avg));
+  // ... the saved model is not, and it acts.
+  CHECK(test::ReadBytes(plain + "/model.pt") != test::ReadBytes(avg + "/model.pt"));
+  CHECK_NOTHROW(LoadModel(avg));
+}
+
 TEST_CASE("Trained models act as rollout::Policy objects: seeded, bounded, replanning") {
   Data& d = Shared();
   const Run lmp = TrainTiny(d.dir.path, "pol_lmp", Method::kLmp, d.play, 20);
