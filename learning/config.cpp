@@ -124,12 +124,13 @@ AnyConfig DefaultConfig(Method m) {
   AnyConfig c;
   c.method = m;
   if (UsesPlay(m)) {
-    // Play windows of 2.1-5.3 s: goals as far ahead as the evaluation's (a demo's end, 3.3 s on
-    // average). Chosen on the validation split: GCBC with [64, 160] reached 12.2% after 2500
-    // steps, with [32, 64] 2.2% after 4000 (docs/learning.md). Demos are too short for this, so
-    // BC and Multitask BC keep [32, 64].
-    c.common().kappa_low = 64;
-    c.common().kappa_high = 160;
+    // LMP: windows of 2.1-5.3 s, goals as far ahead as the evaluation's (a demo's end, 3.3 s on
+    // average). GCBC: shorter, more varied windows of 0.5-3.2 s. Chosen on the validation split
+    // with the MLP learner (docs/learning.md): GCBC 26.7% with [16, 96] against 14.4% with
+    // [64, 160] at 10k updates (and 26-30% in three more runs with [16, 96]); LMP did not gain
+    // from the shorter windows (29.4% against 32-34% with [64, 160]).
+    c.common().kappa_low = m == Method::kGcbc ? 16 : 64;
+    c.common().kappa_high = m == Method::kGcbc ? 96 : 160;
   } else {
     // No goal: a window of 2 is a uniformly drawn step (and the one after it).
     c.common().kappa_low = 2;
@@ -149,6 +150,7 @@ AnyConfig PaperConfig(Method m) {
   k.lr = 1e-4;
   k.cosine = 0;
   if (!UsesPlay(m)) k.kappa_low = 32, k.kappa_high = 64;
+  if (m == Method::kGcbc) k.kappa_low = 64, k.kappa_high = 160;  // the recurrent learner's windows
   if (m == Method::kLmp) {
     c.lmp.encoder_hidden = 2048;
     c.lmp.encoder_mlp = 0;

@@ -71,9 +71,11 @@ TEST_CASE("Configs: round trip, unknown keys, ranges and types fail in one line 
   const AnyConfig c = ParseConfig(Method::kLmp, R"({"beta": 0.05, "kappa_low": 20})", "c.json");
   CHECK(c.lmp.beta == 0.05);
   CHECK(c.lmp.kappa_low == 20);
-  CHECK(c.lmp.kappa_high == 160);  // keys left out keep the method's default (play: [64, 160])
+  CHECK(c.lmp.kappa_high == 160);  // keys left out keep the method's default (lmp: [64, 160])
   CHECK(DefaultConfig(Method::kBc).bc.kappa_high == 2);  // bc: a window is one step and the next
-  CHECK(DefaultConfig(Method::kGcbc).gcbc.kappa_low == 64);
+  CHECK(DefaultConfig(Method::kGcbc).gcbc.kappa_low == 16);  // gcbc: shorter windows than lmp (docs/learning.md)
+  CHECK(DefaultConfig(Method::kGcbc).gcbc.kappa_high == 96);
+  CHECK(PaperConfig(Method::kGcbc).gcbc.kappa_low == 64);
   auto err = [](Method m, const std::string& text) {
     try {
       ParseConfig(m, text, "bad.json");
