@@ -1,7 +1,7 @@
 # --- learning: the LibTorch learner (Play-LMP, Play-GCBC, BC, Multitask BC). Never sees Bullet: -----
 # only pg_policy, pg_spaces, pg_dataset, pg_core, torch (and OpenCV for the curve).
 # Without torch: configs, data and windows, the training curve.
-add_library(pg_learn_data config.cpp data.cpp curve.cpp)
+add_library(pg_learn_data config.cpp data.cpp curve.cpp memory.cpp)
 target_link_libraries(pg_learn_data PUBLIC pg_policy pg_spaces pg_dataset pg_core
   PRIVATE nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs)
 target_include_directories(pg_learn_data PRIVATE ${OpenCV_INCLUDE_DIRS})

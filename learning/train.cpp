@@ -3,6 +3,7 @@
 #include <torch/torch.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -23,6 +24,7 @@
 #include "core/limits.h"
 #include "learning/curve.h"
 #include "learning/data.h"
+#include "learning/memory.h"
 #include "learning/model_io.h"
 #include "learning/nets.h"
 #include "learning/optim.h"
@@ -438,6 +440,12 @@ void Train(const TrainOptions& in) {
   }
   torch::set_num_threads(o.threads);
   TrainData td = LoadTrainData(o.data, o.method, o.obs);
+  {  // Before any network is allocated: refuse a config this machine cannot hold.
+    int64_t longest = 0;
+    for (const auto& e : td.train) longest = std::max(longest, e.n);
+    CheckMemory(EstimateTraining(r.config, o.obs, td.h, td.w, longest),
+                resume ? in.resume + "/config.json" : (o.config_path.empty() ? std::string("the default config") : o.config_path));
+  }
   RelabelLead(&td.train, r.config.common().label_lead);  // once, before any per-task split
   RelabelLead(&td.val, r.config.common().label_lead);
   if (o.method == Method::kBc)

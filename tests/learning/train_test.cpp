@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "learning/curve.h"
+#include "learning/memory.h"
 #include "learning/model_io.h"
 #include "learning/nets.h"
 #include "learning/policies.h"
@@ -303,4 +304,31 @@ TEST_CASE("Closed-loop validation during training keeps the best-validated weigh
     if (std::isfinite(p.success)) seen.push_back(p.success);
   CHECK(seen == scores);
   LoadPolicies(o.out);  // the selected model loads
+}
+
+TEST_CASE("Memory estimate: the parameter count is the network's, the default configs fit in a few hundred MB") {
+  for (Method m : {Method::kLmp, Method::kGcbc, Method::kBc, Method::kMtbc}) {
+    for (ObsKind obs : {ObsKind::kState, ObsKind::kRgb}) {
+      for (int variant = 0; variant < 2; ++variant) {
+        NetSpec spec;
+        spec.config = variant == 0 ? DefaultConfig(m) : PaperConfig(m);
+        if (variant == 1) spec.config.common().goal_proprio = 0;
+        spec.obs = obs;
+        spec.img_h = spec.img_w = obs == ObsKind::kRgb ? 64 : 0;
+        const int F = FeatureDim(spec.config.common());
+        spec.norm.mean.assign(F, 0.0f);
+        spec.norm.std.assign(F, 1.0f);
+        spec.range.lo.assign(kActionDim, -1.0);
+        spec.range.hi.assign(kActionDim, 1.0);
+        Net net(spec);
+        int64_t n = 0;
+        for (const auto& p : net->parameters()) n += p.numel();
+        const MemoryEstimate e = EstimateTraining(spec.config, obs, spec.img_h, spec.img_w, 600);
+        INFO(MethodName(m) << " obs " << static_cast<int>(obs) << " variant " << variant);
+        CHECK(e.parameters == n);
+        CHECK(e.state_bytes >= 16 * n);
+        if (variant == 0 && obs == ObsKind::kState) CHECK(e.total_bytes < 1'000'000'000);
+      }
+    }
+  }
 }
