@@ -80,6 +80,23 @@ std::vector<RolloutRecord> RunEvaluation(const std::shared_ptr<const scene::Mode
   std::vector<int64_t> mine;
   for (size_t j = 0; j < all.size(); ++j)
     if (static_cast<int>(j % o.shards) == o.shard) mine.push_back(static_cast<int64_t>(j));
+  // A bc run directory holds one model per task and may have been trained on some tasks only:
+  // every task of the instances is checked before any rollout runs (it failed mid-evaluation).
+  for (const auto& m : models) {
+    if (!m.factory || m.info.method != "bc") continue;
+    const std::unique_ptr<rollout::Policy> p = m.factory->Make();
+    std::set<int> seen;
+    for (const auto& inst : instances) {
+      if (!seen.insert(static_cast<int>(inst.task)).second) continue;
+      const rollout::EpisodeSpec spec = MakeSpec(inst, m.info, 0.0, o);
+      try {
+        p->Reset(spec.goal, spec.policy_seed);
+      } catch (const Error&) {
+        Fail(m.info.dir, std::string("has no bc model of task ") + tasks::Name(inst.task) +
+                             " (trained with --tasks without it?): evaluate it with --only, or train that task");
+      }
+    }
+  }
   // Pixel models need an Env camera; the goal image is rendered from the demo's final state.
   int camera = 0;
   for (const auto& m : models)

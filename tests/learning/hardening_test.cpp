@@ -412,3 +412,42 @@ TEST_CASE("issue 16: the image size travels with an rgb model (a 64x64 model is 
   CHECK(r.exit_code == 0);
   CHECK(r.err.find("camera image") == std::string::npos);
 }
+
+TEST_CASE("issue 16: pg-train estimates a config's memory and refuses one that cannot fit, before allocating",
+          "[hardening16]") {
+  test::TempDir dir;
+  const std::string play = (dir.path / "play.h5").string(), cfg = (dir.path / "huge.json").string();
+  test::WriteTinyPlay(play, 3, 120);
+  // Every value within its allowed range, together far beyond any machine: a GRU policy of 8 x 8192
+  // over whole windows of 4096 samples (~1.5 TB of activations). It was OOM-killed after ~20 s.
+  test::WriteBytes(cfg, R"({"policy_mlp": 0, "policy_frames": 0, "policy_hidden": 8192, "policy_layers": 8,
+                            "batch": 4096, "kappa_low": 100, "kappa_high": 110})");
+  const std::string out = (dir.path / "run").string();
+  Refused(kTrain, "--method gcbc --data " + play + " --steps 5 --out " + out + " --config " + cfg,
+          {cfg, "needs about", "GiB available"});
+  CHECK_FALSE(fs::exists(out));
+}
+
+TEST_CASE("issue 16: a bc run directory missing a task is refused before any rollout, naming the task",
+          "[hardening16]") {
+  test::TempDir dir;
+  const std::string demos = (dir.path / "demos.h5").string(), cfg = (dir.path / "tiny.json").string();
+  test::WriteTinyExpert(demos, 3, 2, 30);
+  test::WriteBytes(cfg, test::TinyConfigJson(false));
+  const std::string bc = (dir.path / "bc").string();
+  const auto t = test::Run(kTrain + " --method bc --tasks grasp_lift --data " + demos + " --steps 2 --threads 1 --out " + bc +
+                           " --config " + cfg);
+  INFO(t.err);
+  REQUIRE(t.exit_code == 0);
+  const std::string expert = (dir.path / "expert.h5").string();
+  const auto c = test::Run(std::string(PG_COLLECT_EXE) + " expert --demos 0 --val 0 --test 1 --seed 4 --threads 2 --out " + expert);
+  INFO(c.err);
+  REQUIRE(c.exit_code == 0);
+  const std::string out = (dir.path / "e").string();
+  Refused(kEval, "--models " + bc + " --tasks " + expert + " --only grasp_lift,grasp_flat --horizon 3 --threads 1 --out " + out,
+          {bc, "grasp_flat"});
+  CHECK_FALSE(fs::exists(out + "/records.csv"));
+  const auto ok = test::Run(kEval + " --models " + bc + " --tasks " + expert + " --only grasp_lift --horizon 3 --threads 1 --out " + out);
+  INFO(ok.err);
+  CHECK(ok.exit_code == 0);
+}
