@@ -23,6 +23,7 @@
 #include "eval/evaluate.h"
 #include "render/env_camera.h"
 #include "render/video.h"
+#include "rollout/parallel.h"
 #include "rollout/agents.h"
 #include "rollout/seeds.h"
 
@@ -200,61 +201,98 @@ render::Image Beside(const render::Image& a, const render::Image& b) {
 
 // The first `k` rollouts per task of every model (at the first level) again, with a camera:
 // an MP4 each (live view | goal) and a contact sheet per model. The re-run must reproduce the
-// recorded final hash.
+// recorded final hash. The rollouts run on --threads workers (each with its own Env, cameras and
+// policy; a video is encoded by the worker that ran it); sheets are assembled in input order, so
+// every output is the same for any thread count.
 int Videos(const Options& o, const std::shared_ptr<const scene::Model>& model, const std::vector<eval::LoadedModel>& ms,
            const std::vector<eval::TaskInstance>& instances, const std::vector<eval::RolloutRecord>& records) {
   fs::create_directories(o.out + "/videos");
-  rollout::Env env(model, std::make_unique<render::EnvCamera>(model, o.video_size));
-  render::EnvCamera goal_cam(model, o.video_size);
-  int mismatches = 0;
+  struct Job {
+    size_t mi, ii;
+    bool first;  // the task's first video of this model: a row of its contact sheet
+  };
+  std::vector<Job> jobs;
   for (size_t mi = 0; mi < ms.size(); ++mi) {
-    std::vector<std::vector<render::Image>> sheet;  // per task: 5 frames
     std::map<tasks::Task, int> per_task;
     for (size_t ii = 0; ii < instances.size(); ++ii) {
-      const auto& inst = instances[ii];
-      if (per_task[inst.task]++ >= o.video) continue;
-      const rollout::EpisodeSpec spec = eval::MakeSpec(inst, ms[mi].info, o.eval.levels[0], o.eval);
-      std::unique_ptr<rollout::Policy> owned =
-          ms[mi].factory ? ms[mi].factory->Make() : std::make_unique<rollout::ReplayPolicy>(inst.demo_actions);
-      Capturing cap(owned.get());
-      const rollout::EpisodeResult r = rollout::RunEpisode(&env, &cap, spec);
-      // Videos are made after a whole (unsharded) run, whose records are in job order.
-      const eval::RolloutRecord& rec = records.at(mi * instances.size() + ii);  // level 0
-      if (rec.final_hash != r.final_hash) {
-        std::fprintf(stderr, "%s: error: rollout %lld re-ran to another final state (%s vs %s)\n", kApp,
-                     static_cast<long long>(rec.job), HexDigest(r.final_hash).c_str(), HexDigest(rec.final_hash).c_str());
-        ++mismatches;
-      }
-      rollout::Observation g = inst.goal_obs;
-      goal_cam.Render(inst.final, &g);
-      render::Image goal;
-      goal.width = g.rgb_width, goal.height = g.rgb_height, goal.rgb = g.rgb;
-      const std::string name = o.out + "/videos/" + ms[mi].info.method + "_" + std::to_string(mi) + "_" +
-                               tasks::Name(inst.task) + "_" + inst.demo + (r.success ? "_ok" : "_fail") + ".mp4";
-      render::VideoWriter vw(name, 2 * o.video_size, o.video_size, 30);
-      for (const auto& f : cap.frames) vw.Write(Beside(f, goal));
-      vw.Close();
-      if (per_task[inst.task] == 1 && !cap.frames.empty()) {
-        std::vector<render::Image> row;
-        for (int k = 0; k < 4; ++k) row.push_back(cap.frames[cap.frames.size() * k / 4]);
-        row.push_back(cap.frames.back());
-        row.push_back(goal);
-        sheet.push_back(row);
-      }
+      const int k = per_task[instances[ii].task]++;
+      if (k < o.video) jobs.push_back({mi, ii, k == 0});
     }
-    // Contact sheet: one row per task: 0, 25, 50, 75 %, last frame, goal.
-    if (!sheet.empty()) {
-      render::Image s;
-      s.width = 6 * o.video_size;
-      s.height = static_cast<int>(sheet.size()) * o.video_size;
-      s.rgb.assign(static_cast<size_t>(s.width) * s.height * 3, 255);
-      for (size_t rr = 0; rr < sheet.size(); ++rr)
-        for (size_t c = 0; c < sheet[rr].size(); ++c)
-          for (int y = 0; y < o.video_size; ++y)
-            std::copy(sheet[rr][c].at(y, 0), sheet[rr][c].at(y, 0) + o.video_size * 3,
-                      s.at(static_cast<int>(rr) * o.video_size + y, static_cast<int>(c) * o.video_size));
-      render::WritePng(o.out + "/videos/sheet_" + ms[mi].info.method + "_" + std::to_string(mi) + ".png", s);
-    }
+  }
+  struct Ctx {
+    std::unique_ptr<rollout::Env> env;
+    std::unique_ptr<render::EnvCamera> goal_cam;
+  };
+  struct Out {
+    std::vector<render::Image> row;  // 0, 25, 50, 75 %, last frame, goal (first video of a task)
+    std::string mismatch;            // an error line when the re-run differs from its record
+  };
+  std::vector<std::vector<std::vector<render::Image>>> sheets(ms.size());
+  int mismatches = 0;
+  apps::Progress progress(std::string(kApp) + " videos", static_cast<int64_t>(jobs.size()), "rollouts");
+  const int threads = std::max(1, o.eval.threads);
+  rollout::OrderedParallel(
+      static_cast<int64_t>(jobs.size()), threads, 2 * static_cast<int64_t>(threads),
+      [&] {
+        Ctx c;
+        c.env = std::make_unique<rollout::Env>(model, std::make_unique<render::EnvCamera>(model, o.video_size));
+        c.goal_cam = std::make_unique<render::EnvCamera>(model, o.video_size);
+        return c;
+      },
+      [&](Ctx& c, int64_t k, const std::atomic<bool>&) {
+        const Job& job = jobs[static_cast<size_t>(k)];
+        const auto& inst = instances[job.ii];
+        const eval::LoadedModel& m = ms[job.mi];
+        const rollout::EpisodeSpec spec = eval::MakeSpec(inst, m.info, o.eval.levels[0], o.eval);
+        std::unique_ptr<rollout::Policy> owned =
+            m.factory ? m.factory->Make() : std::make_unique<rollout::ReplayPolicy>(inst.demo_actions);
+        Capturing cap(owned.get());
+        const rollout::EpisodeResult r = rollout::RunEpisode(c.env.get(), &cap, spec);
+        Out out;
+        // Videos are made after a whole (unsharded) run, whose records are in job order.
+        const eval::RolloutRecord& rec = records.at(job.mi * instances.size() + job.ii);  // level 0
+        if (rec.final_hash != r.final_hash)
+          out.mismatch = "rollout " + std::to_string(rec.job) + " re-ran to another final state (" +
+                         HexDigest(r.final_hash) + " vs " + HexDigest(rec.final_hash) + ")";
+        rollout::Observation g = inst.goal_obs;
+        c.goal_cam->Render(inst.final, &g);
+        render::Image goal;
+        goal.width = g.rgb_width, goal.height = g.rgb_height, goal.rgb = g.rgb;
+        const std::string name = o.out + "/videos/" + m.info.method + "_" + std::to_string(job.mi) + "_" +
+                                 tasks::Name(inst.task) + "_" + inst.demo + (r.success ? "_ok" : "_fail") + ".mp4";
+        render::VideoWriter vw(name, 2 * o.video_size, o.video_size, 30);
+        for (const auto& f : cap.frames) vw.Write(Beside(f, goal));
+        vw.Close();
+        if (job.first && !cap.frames.empty()) {
+          for (int q = 0; q < 4; ++q) out.row.push_back(cap.frames[cap.frames.size() * q / 4]);
+          out.row.push_back(cap.frames.back());
+          out.row.push_back(goal);
+        }
+        return out;
+      },
+      [&](int64_t k, Out&& out) {
+        if (!out.mismatch.empty()) {
+          std::fprintf(stderr, "%s: error: %s\n", kApp, out.mismatch.c_str());
+          ++mismatches;
+        }
+        if (!out.row.empty()) sheets[jobs[static_cast<size_t>(k)].mi].push_back(std::move(out.row));
+        progress.Update(k + 1);
+      });
+  progress.Finish();
+  // Contact sheet: one row per task: 0, 25, 50, 75 %, last frame, goal.
+  for (size_t mi = 0; mi < ms.size(); ++mi) {
+    const auto& sheet = sheets[mi];
+    if (sheet.empty()) continue;
+    render::Image s;
+    s.width = 6 * o.video_size;
+    s.height = static_cast<int>(sheet.size()) * o.video_size;
+    s.rgb.assign(static_cast<size_t>(s.width) * s.height * 3, 255);
+    for (size_t rr = 0; rr < sheet.size(); ++rr)
+      for (size_t c = 0; c < sheet[rr].size(); ++c)
+        for (int y = 0; y < o.video_size; ++y)
+          std::copy(sheet[rr][c].at(y, 0), sheet[rr][c].at(y, 0) + o.video_size * 3,
+                    s.at(static_cast<int>(rr) * o.video_size + y, static_cast<int>(c) * o.video_size));
+    render::WritePng(o.out + "/videos/sheet_" + ms[mi].info.method + "_" + std::to_string(mi) + ".png", s);
   }
   return mismatches ? 1 : 0;
 }

@@ -2,6 +2,7 @@
 // shards merged = one run, one rollout re-run from its job, bad input.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <sstream>
 
 #include "core/error.h"
@@ -87,6 +88,33 @@ TEST_CASE("pg-eval: identical records for every thread count, shards merged equa
     REQUIRE(jl.size() == 2);
     CHECK(jl[1] == lines[job + 1]);
   }
+}
+
+TEST_CASE("pg-eval --video: the same videos and contact sheets for every thread count", "[eval][video][determinism]") {
+  test::TempDir dir;
+  const std::string common = "--models builtin:replay builtin:random --tasks " + Experts() +
+                             " --only push_red,open_drawer --horizon 30 --video 1 --video-size 32";
+  const fs::path a = dir.path / "a", b = dir.path / "b";
+  for (const auto& [out, extra] : std::vector<std::pair<fs::path, std::string>>{{a, "--threads 1"}, {b, "--threads 2"}}) {
+    const auto r = test::Run(Eval(common + " " + extra + " --out " + out.string()));
+    INFO(extra << ": " << r.err);
+    REQUIRE(r.exit_code == 0);
+  }
+  auto listing = [](const fs::path& d) {
+    std::vector<std::string> names;
+    for (const auto& e : fs::directory_iterator(d / "videos")) names.push_back(e.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+  };
+  const auto names = listing(a);
+  CHECK(names == listing(b));
+  // 2 models x 2 tasks x 1 video, and a sheet per model.
+  CHECK(std::count_if(names.begin(), names.end(), [](const std::string& n) { return n.size() > 4 && n.substr(n.size() - 4) == ".mp4"; }) == 4);
+  for (const auto& n : names) {
+    INFO(n);
+    CHECK(test::ReadBytes((a / "videos" / n).string()) == test::ReadBytes((b / "videos" / n).string()));
+  }
+  CHECK(fs::exists(a / "videos" / "sheet_replay_0.png"));
 }
 
 TEST_CASE("pg-robustness: levels 0 to --max-perturb, the plots, and the same perturbation for every model", "[eval][robustness]") {
