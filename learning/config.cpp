@@ -127,8 +127,9 @@ AnyConfig DefaultConfig(Method m) {
     // LMP: windows of 2.1-5.3 s, goals as far ahead as the evaluation's (a demo's end, 3.3 s on
     // average). GCBC: shorter, more varied windows of 0.5-3.2 s. Chosen on the validation split
     // with the MLP learner (docs/learning.md): GCBC 26.7% with [16, 96] against 14.4% with
-    // [64, 160] at 10k updates (and 26-30% in three more runs with [16, 96]); LMP did not gain
-    // from the shorter windows (29.4% against 32-34% with [64, 160]).
+    // [64, 160] at 10k updates side by side (and 26.7 / 26.1% at 10k in two more [16, 96] runs on
+    // the same data, with ema / static_keep); LMP did not gain from the shorter windows (29.4% at
+    // 10k, against the best 33.9 / 32.2% of 15k / 30k schedules with [64, 160]).
     c.common().kappa_low = m == Method::kGcbc ? 16 : 64;
     c.common().kappa_high = m == Method::kGcbc ? 96 : 160;
   } else {

@@ -35,6 +35,15 @@ void Refused(const std::string& exe, const std::string& args, const std::vector<
 
 const std::string kTrain = PG_TRAIN_EXE, kEval = PG_EVAL_EXE, kRobust = PG_ROBUSTNESS_EXE, kPlot = PG_PLOT_EXE;
 
+// An expert set of one test demo per task (the evaluation's instances) in `dir`.
+std::string OneDemoPerTask(const fs::path& dir) {
+  const std::string expert = (dir / "expert.h5").string();
+  const auto c = test::Run(std::string(PG_COLLECT_EXE) + " expert --demos 0 --val 0 --test 1 --seed 4 --threads 2 --out " + expert);
+  INFO(c.err);
+  REQUIRE(c.exit_code == 0);
+  return expert;
+}
+
 }  // namespace
 
 TEST_CASE("issue 16: integer options are decimal only, bounded, and unsigned ones refuse a sign", "[hardening16]") {
@@ -269,11 +278,7 @@ TEST_CASE("issue 16: model.json and config.json are sealed: a one-digit edit is 
 TEST_CASE("issue 16: pg-eval --merge combines only parts of one evaluation, every job once and valid",
           "[hardening16]") {
   test::TempDir dir;
-  const std::string expert = (dir.path / "expert.h5").string();
-  const auto c = test::Run(std::string(PG_COLLECT_EXE) + " expert --demos 0 --val 0 --test 1 --seed 4 --threads 2 --out " +
-                           expert);
-  INFO(c.err);
-  REQUIRE(c.exit_code == 0);
+  const std::string expert = OneDemoPerTask(dir.path);
   const std::string common = " --models builtin:random builtin:replay --tasks " + expert +
                              " --only open_drawer,close_drawer --levels 0 0.1 --threads 1";
   auto part = [&](const std::string& exe, const std::string& name, const std::string& extra) {
@@ -402,10 +407,7 @@ TEST_CASE("issue 16: the image size travels with an rgb model (a 64x64 model is 
                            " --config " + cfg);
   INFO(t.err);
   REQUIRE(t.exit_code == 0);
-  const std::string expert = (dir.path / "expert.h5").string();
-  const auto c = test::Run(std::string(PG_COLLECT_EXE) + " expert --demos 0 --val 0 --test 1 --seed 4 --threads 2 --out " + expert);
-  INFO(c.err);
-  REQUIRE(c.exit_code == 0);
+  const std::string expert = OneDemoPerTask(dir.path);
   const auto r = test::Run(kEval + " --models " + out + " --tasks " + expert + " --only open_drawer --horizon 3 --threads 1 --out " +
                            (dir.path / "e").string());
   INFO(r.err);
@@ -439,10 +441,7 @@ TEST_CASE("issue 16: a bc run directory missing a task is refused before any rol
                            " --config " + cfg);
   INFO(t.err);
   REQUIRE(t.exit_code == 0);
-  const std::string expert = (dir.path / "expert.h5").string();
-  const auto c = test::Run(std::string(PG_COLLECT_EXE) + " expert --demos 0 --val 0 --test 1 --seed 4 --threads 2 --out " + expert);
-  INFO(c.err);
-  REQUIRE(c.exit_code == 0);
+  const std::string expert = OneDemoPerTask(dir.path);
   const std::string out = (dir.path / "e").string();
   Refused(kEval, "--models " + bc + " --tasks " + expert + " --only grasp_lift,grasp_flat --horizon 3 --threads 1 --out " + out,
           {bc, "grasp_flat"});
