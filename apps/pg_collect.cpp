@@ -13,6 +13,7 @@
 #include <thread>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include "apps/cli.h"
 #include "apps/common.h"
@@ -190,10 +191,26 @@ int Expert(const Common& c, int demos, int val, int test, const std::string& onl
 }
 
 // ---------------------------------------------------------------------------------------------
-int Continuous(const std::string& kind, const Common& c, double minutes, double slot_minutes, double min_segment_minutes) {
+// The operator's options as JSON (stored in the play dataset's config).
+std::string OperatorJson(const tasks::OperatorOptions& o) {
+  // nlohmann writes the shortest text that reads back as the same double.
+  const nlohmann::ordered_json j = {{"pace", o.pace}, {"min_speed", o.min_speed}, {"max_speed", o.max_speed},
+      {"miss_probability", o.miss_probability}, {"drop_probability", o.drop_probability},
+      {"fidget_probability", o.fidget_probability}, {"noise_m", o.noise_m}, {"offgrip_m", o.offgrip_m},
+      {"detour_probability", o.detour_probability}, {"pause_probability", o.pause_probability},
+      {"home_probability", o.home_probability},
+      {"segment_scale_min", o.segment_scale_min}, {"segment_scale_max", o.segment_scale_max},
+      {"retry_boost", o.retry_boost}};
+  return j.dump();
+}
+
+int Continuous(const std::string& kind, const Common& c, double minutes, double slot_minutes, double min_segment_minutes,
+               tasks::OperatorOptions oper = tasks::OperatorOptions()) {
   auto model = scene::LoadModel(c.scene);
   robot::Controller ctrl(model);
   if (!(minutes > 0)) Fail("--minutes", "must be positive");
+  if (oper.min_speed > oper.max_speed) Fail("--op-min-speed", "must not exceed --op-max-speed");
+  if (oper.segment_scale_min > oper.segment_scale_max) Fail("--op-segment-min", "must not exceed --op-segment-max");
   const int64_t total_steps = static_cast<int64_t>(std::llround(minutes * 60 * model->control_hz));
   const int64_t slot_steps = std::max<int64_t>(1, static_cast<int64_t>(std::llround(slot_minutes * 60 * model->control_hz)));
   const int64_t min_steps = static_cast<int64_t>(std::llround(min_segment_minutes * 60 * model->control_hz));
@@ -206,7 +223,7 @@ int Continuous(const std::string& kind, const Common& c, double minutes, double 
       [&] {
         Worker w;
         w.env = std::make_unique<rollout::Env>(model, MakeCamera(c, model));
-        tasks::OperatorOptions oo;
+        tasks::OperatorOptions oo = oper;
         oo.lead_steps = c.lead;
         if (kind == "play") w.policy = std::make_unique<rollout::PlayPolicy>(w.env->controller(), oo);
         else w.policy = std::make_unique<rollout::RandomPolicy>();
@@ -254,9 +271,10 @@ int Continuous(const std::string& kind, const Common& c, double minutes, double 
       },
       [&](int64_t k, std::vector<dataset::Episode>&& eps) { out[k] = std::move(eps); });
   progress.Finish();
-  dataset::DatasetWriter writer(c.out, rollout::MakeDatasetInfo(*model, kind, c.seed,
-      ConfigJson(kind, c, {{"minutes", std::to_string(minutes)}, {"slot_minutes", std::to_string(slot_minutes)},
-                           {"min_segment_minutes", std::to_string(min_segment_minutes)}})));
+  std::vector<std::pair<std::string, std::string>> extra = {{"minutes", std::to_string(minutes)},
+      {"slot_minutes", std::to_string(slot_minutes)}, {"min_segment_minutes", std::to_string(min_segment_minutes)}};
+  if (kind == "play") extra.push_back({"operator", OperatorJson(oper)});
+  dataset::DatasetWriter writer(c.out, rollout::MakeDatasetInfo(*model, kind, c.seed, ConfigJson(kind, c, extra)));
   int64_t n = 0;
   dataset::Masks masks;
   for (auto& slot : out)
@@ -318,6 +336,24 @@ int CollectMain(int argc, char** argv) {
       ->capture_default_str()->check(apps::Num(0.1, 1e6));
   play->add_option("--min-segment-minutes", min_segment, "A lost block ends a segment only after this long")
       ->capture_default_str()->check(apps::Num(0.0, 1e6));
+  // How the scripted operator plays (tasks/operator.h, docs/play.md).
+  tasks::OperatorOptions oper;
+  auto op = [&](const char* flag, double* v, const char* what, double lo, double hi) {
+    play->add_option(flag, *v, what)->capture_default_str()->check(apps::Num(lo, hi))->group("Operator");
+  };
+  op("--op-pace", &oper.pace, "Multiplies every behaviour's speed (1.6: the experts' pace)", 0.1, 10);
+  op("--op-min-speed", &oper.min_speed, "Slowest behaviour speed, of the primitives' nominal timings", 0.1, 10);
+  op("--op-max-speed", &oper.max_speed, "Fastest behaviour speed", 0.1, 10);
+  op("--op-miss", &oper.miss_probability, "Probability that a grasp or push is aimed 2-3.5 cm off", 0, 1);
+  op("--op-drop", &oper.drop_probability, "Probability that a carried block is let go mid-way", 0, 1);
+  op("--op-fidget", &oper.fidget_probability, "Weight of idle motion between goals (x7)", 0, 10);
+  op("--op-noise", &oper.noise_m, "Waypoint jitter in metres", 0, 0.05);
+  op("--op-offgrip", &oper.offgrip_m, "A flat block is gripped up to this far from its centre (m)", 0, 0.04);
+  op("--op-detour", &oper.detour_probability, "Probability of a via point before a behaviour's first waypoint", 0, 1);
+  op("--op-pause", &oper.pause_probability, "Probability of a hesitation at a random waypoint", 0, 1);
+  op("--op-home", &oper.home_probability, "Probability of returning near the rest pose after a behaviour", 0, 1);
+  op("--op-segment-min", &oper.segment_scale_min, "Each path segment's duration is scaled by U(min, max): min", 0.2, 5);
+  op("--op-segment-max", &oper.segment_scale_max, "... max", 0.2, 5);
   auto* random = app.add_subcommand("random", "Actions drawn uniformly from the action bounds");
   common(random);
   random->add_option("--minutes", minutes, "Collection time in minutes")->capture_default_str()->check(apps::Num(0.01, 10000));
@@ -328,7 +364,7 @@ int CollectMain(int argc, char** argv) {
     return apps::ParseExit(app, e, "pg-collect");
   }
   if (*expert) return Expert(c, demos, val, test, only, max_factor);
-  if (*play) return Continuous("play", c, minutes, slot_minutes, min_segment);
+  if (*play) return Continuous("play", c, minutes, slot_minutes, min_segment, oper);
   return Continuous("random", c, minutes, slot_minutes, 0);
 }
 

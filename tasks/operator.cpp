@@ -44,7 +44,7 @@ bool Operator::BlockLost(const Snapshot& s) {
 
 prim::Path Operator::Next(const Snapshot& s, Rng& rng, std::string* behaviour, const std::string& retry) const {
   using namespace prim;
-  const double speed = rng.Uniform(o_.min_speed, o_.max_speed);
+  const double speed = o_.pace * rng.Uniform(o_.min_speed, o_.max_speed);
   const double door = s.obs[14], drawer = s.obs[15];
   const bool lost = BlockLost(s);
   const bool on_desk = BlockOnDesk(s), in_shelf = BlockInShelf(s), in_drawer = BlockInDrawer(s);
@@ -62,7 +62,7 @@ prim::Path Operator::Next(const Snapshot& s, Rng& rng, std::string* behaviour, c
   // Play grasps anywhere along the block, not at its centre as the experts do.
   auto offgrip = [&](Snapshot t) {
     if (BlockFlat(t)) {
-      const double h = BlockHeadingRad(t), a = rng.Uniform(-0.025, 0.025);
+      const double h = BlockHeadingRad(t), a = rng.Uniform(-o_.offgrip_m, o_.offgrip_m);
       t.obs[8] += a * std::cos(h);
       t.obs[9] += a * std::sin(h);
     }
@@ -257,8 +257,8 @@ prim::Path Operator::Next(const Snapshot& s, Rng& rng, std::string* behaviour, c
   Path p = jitter(pick->make());
   // How play moves differently from the experts (docs/play.md): uneven pacing (every segment's
   // duration scaled on its own), a detour on the way to the first waypoint, and hesitations.
-  for (auto& w : p) w.seconds *= rng.Uniform(0.8, 1.3);
-  if (rng.Bernoulli(0.5)) {
+  for (auto& w : p) w.seconds *= rng.Uniform(o_.segment_scale_min, o_.segment_scale_max);
+  if (rng.Bernoulli(o_.detour_probability)) {
     const Eigen::Vector3d from(s.obs[0], s.obs[1], s.obs[2]);
     const Eigen::Vector3d to = p.front().position;
     Eigen::Vector2d side(-(to - from).y(), (to - from).x());
@@ -270,7 +270,7 @@ prim::Path Operator::Next(const Snapshot& s, Rng& rng, std::string* behaviour, c
     p.front().seconds = 0.6 * sec;
     p.insert(p.begin(), robot::Waypoint{via, p.front().rpy, p.front().fingers, 0.6 * sec});
   }
-  if (rng.Bernoulli(0.15)) {
+  if (rng.Bernoulli(o_.pause_probability)) {
     const size_t k = rng.Below(p.size());
     robot::Waypoint pause = p[k];
     pause.seconds = rng.Uniform(0.2, 0.7);
@@ -280,6 +280,16 @@ prim::Path Operator::Next(const Snapshot& s, Rng& rng, std::string* behaviour, c
   const robot::Waypoint& last = p.back();
   p.push_back({Eigen::Vector3d(last.position.x(), last.position.y(), std::max(last.position.z(), rng.Uniform(0.74, 0.9))),
                last.rpy, last.fingers, rng.Uniform(0.3, 0.8) / speed});
+  // Sometimes back to rest: near the home pose, where a person would put the controller down
+  // between goals (and where the expert demos start). Drawn only when enabled, so the default
+  // stream of random numbers is that of the operator without it.
+  if (o_.home_probability > 0 && rng.Bernoulli(o_.home_probability)) {
+    robot::Waypoint home = prim::GoHome(c_, speed).front();
+    home.position += Eigen::Vector3d(rng.Uniform(-0.03, 0.03), rng.Uniform(-0.03, 0.03), rng.Uniform(-0.02, 0.02));
+    home.seconds *= rng.Uniform(0.8, 1.3);
+    p.push_back(home);
+    p.push_back({home.position, home.rpy, home.fingers, rng.Uniform(0.1, 0.6)});
+  }
   return p;
 }
 

@@ -19,7 +19,13 @@ struct OperatorOptions {
   double drop_probability = 0.05;     // let go of a carried block mid-way
   double fidget_probability = 0.15;   // idle motion between goals
   double noise_m = 0.008;             // waypoint jitter
-  double min_speed = 0.6, max_speed = 1.5;
+  double min_speed = 0.6, max_speed = 1.5;  // of the primitives' nominal timings (experts: 1.36-1.92)
+  double pace = 1.0;                  // multiplies every behaviour's speed (1.6 = the experts' pace)
+  double offgrip_m = 0.025;           // a flat block is gripped up to this far from its centre
+  double detour_probability = 0.5;    // a via point on the way to a behaviour's first waypoint
+  double pause_probability = 0.15;    // a hesitation at a random waypoint
+  double home_probability = 0.0;      // after a behaviour, return near the arm's rest pose (where the experts start)
+  double segment_scale_min = 0.8, segment_scale_max = 1.3;  // every segment's duration scaled by U(min, max)
   double retry_boost = 6.0;           // weight multiplier of a behaviour that just failed
   int lead_steps = robot::kDefaultLeadSteps;  // the commanded target runs this far ahead of the path
 };

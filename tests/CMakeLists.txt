@@ -25,7 +25,8 @@ pg_test(test_scene scene/load_model_test.cpp)
 pg_test(test_physics physics/state_test.cpp physics/determinism_test.cpp physics/sanity_test.cpp physics/finger_range_test.cpp)
 target_link_libraries(test_physics PRIVATE pg_tasks)
 pg_test(test_robot robot/arm_test.cpp robot/control_test.cpp)
-pg_test(test_tasks tasks/checker_test.cpp tasks/grasp_test.cpp tasks/opposite_test.cpp tasks/events_test.cpp tasks/button_goal_test.cpp)
+pg_test(test_tasks tasks/checker_test.cpp tasks/grasp_test.cpp tasks/opposite_test.cpp tasks/events_test.cpp tasks/button_goal_test.cpp
+  tasks/operator_test.cpp)
 target_link_libraries(test_tasks PRIVATE pg_tasks pg_policy)
 # pg-coverage --tasks on a short play run: the report finds events (counting rule: tests/tasks/events_test.cpp).
 set(PG_TASKS_PLAY ${CMAKE_CURRENT_BINARY_DIR}/tasks_play.h5)

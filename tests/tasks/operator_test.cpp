@@ -1,0 +1,63 @@
+// The play operator's options (tasks/operator.h): pace changes how fast a behaviour is played,
+// not which one; home_probability sends the arm back near its rest pose after a behaviour.
+#include <catch2/catch.hpp>
+
+#include "tasks/experts.h"
+#include "tasks/operator.h"
+#include "test_util.h"
+
+using namespace pg;
+using namespace pg::tasks;
+
+namespace {
+
+double Seconds(const prim::Path& p) {
+  double s = 0;
+  for (const auto& w : p) s += w.seconds;
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("operator: pace plays the same behaviours faster", "[tasks][operator]") {
+  robot::Controller c(test::ShippedModel());
+  Rng start_rng(3);
+  const Snapshot s = Snap(c, c.InitialState(0.01, start_rng));
+  OperatorOptions slow, fast;
+  fast.pace = 1.6;
+  const Operator a(c, slow), b(c, fast);
+  double ta = 0, tb = 0;
+  for (uint64_t seed = 0; seed < 40; ++seed) {
+    Rng ra(seed), rb(seed);
+    std::string na, nb;
+    const prim::Path pa = a.Next(s, ra, &na), pb = b.Next(s, rb, &nb);
+    CHECK(na == nb);  // the same choice: pace does not enter the behaviour's weights
+    ta += Seconds(pa);
+    tb += Seconds(pb);
+  }
+  INFO("40 behaviours: " << ta << " s at pace 1, " << tb << " s at pace 1.6");
+  // Every timing divided by the speed shrinks by 1.6; holds and pauses drawn in seconds do not.
+  CHECK(tb < 0.75 * ta);
+  CHECK(tb > 0.5 * ta);
+}
+
+TEST_CASE("operator: home_probability ends behaviours near the rest pose", "[tasks][operator]") {
+  robot::Controller c(test::ShippedModel());
+  Rng start_rng(4);
+  const Snapshot s = Snap(c, c.InitialState(0.01, start_rng));
+  const Eigen::Vector3d home = prim::GoHome(c, 1.0).front().position;
+  auto near_home = [&](const prim::Path& p) {
+    const Eigen::Vector3d d = p.back().position - home;
+    return std::abs(d.x()) <= 0.03 + 1e-12 && std::abs(d.y()) <= 0.03 + 1e-12 && std::abs(d.z()) <= 0.02 + 1e-12;
+  };
+  OperatorOptions never, always;
+  always.home_probability = 1.0;
+  int n_never = 0, n_always = 0;
+  for (uint64_t seed = 0; seed < 30; ++seed) {
+    Rng r0(seed), r1(seed);
+    n_never += near_home(Operator(c, never).Next(s, r0));
+    n_always += near_home(Operator(c, always).Next(s, r1));
+  }
+  CHECK(n_always == 30);
+  CHECK(n_never < 10);
+}
