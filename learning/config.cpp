@@ -70,6 +70,7 @@ void CommonFields(CommonConfig& c, std::vector<Field>& f) {
   D("ema", c.ema, 0.0, 0.99999);
   I("policy_frames", c.policy_frames, 0, 1000);
   D("static_keep", c.static_keep, 0.0, 1.0);
+  D("rest_goal_keep", c.rest_goal_keep, 0.0, 1.0);
   I("cosine", c.cosine, 0, 1);
   D("lr_final", c.lr_final, 0.0, 1.0);
   I("policy_mlp", c.policy_mlp, 0, 1);

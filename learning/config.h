@@ -45,6 +45,11 @@ struct CommonConfig {
   // more samples carry a goal the arm still has to bring about, as every evaluation goal does.
   // 1 = uniform over windows.
   double static_keep = 1.0;
+  // Play samples: a window whose goal step finds the arm moving (the end effector travelled
+  // 3 mm or more over the 3 steps before it) is kept with probability rest_goal_keep (else drawn
+  // again), so that more goals are states the arm comes to rest in, as every evaluation goal (a
+  // demo's last state) is. Uses only the recorded poses, no labels. 1 = uniform over windows.
+  double rest_goal_keep = 1.0;
   // Learning rate: cosine decay from lr to lr_final over the run's steps when cosine = 1.
   int cosine = 1;
   double lr_final = 1e-5;

@@ -61,6 +61,18 @@ Drawn Draw(const std::vector<EpisodeData>& eps, const WindowSampler& ws, Rng& rn
       } else {
         for (int j = 0; j < c.policy_frames; ++j) po[i].push_back(static_cast<int>(rng.Below(static_cast<uint64_t>(kappa - 1))));
       }
+      // rest_goal_keep < 1 (play methods): a goal with the arm in motion is kept only with that
+      // probability (after 100 draws the sample is kept).
+      if (c.rest_goal_keep < 1.0 && UsesPlay(spec.method()) && tries < 100) {
+        const EpisodeData& e = eps[static_cast<size_t>(w[i].episode)];
+        const int64_t g = w[i].start + w[i].length - 1;
+        if (g >= 3) {
+          const float* a = e.state.data() + g * kStateDim;
+          const float* b = e.state.data() + (g - 3) * kStateDim;
+          const double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
+          if (dx * dx + dy * dy + dz * dz >= 0.003 * 0.003 && rng.Uniform(0.0, 1.0) >= c.rest_goal_keep) continue;
+        }
+      }
       // static_keep < 1 (play methods): a sample whose scene is already the goal's at its
       // (first) policy step is kept only with that probability, else drawn again.
       // (After 100 draws the sample is kept: data without any change cannot loop forever.)

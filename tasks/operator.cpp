@@ -42,8 +42,42 @@ bool Operator::BlockLost(const Snapshot& s) {
   return b.z() < 0.45 || b.x() < -0.55 || b.x() > 0.55 || b.y() < -0.45 || b.y() > 0.30;
 }
 
+std::vector<Task> Operator::ExpertFeasible(const Snapshot& s) {
+  std::vector<Task> t;
+  const double door = s.obs[14], drawer = s.obs[15];
+  const Eigen::Vector3d b = BlockPos(s);
+  const bool desk = BlockOnDesk(s), flat = desk && BlockFlat(s), upright = desk && BlockUpright(s);
+  const bool front = b.y() > -0.14 && b.y() < -0.02 && std::abs(b.x()) < 0.38;  // where the experts' starts lie
+  if (BlockInDrawer(s) && drawer > 0.9) t.push_back(Task::kGraspLift);
+  if (upright && front) t.insert(t.end(), {Task::kGraspUpright, Task::kKnockObject});
+  if (flat && front) t.insert(t.end(), {Task::kGraspFlat, Task::kRotateLeft, Task::kRotateRight, Task::kPutIntoShelf});
+  t.push_back(door < 0.5 ? Task::kOpenSliding : Task::kCloseSliding);
+  if (!BlockInDrawer(s)) t.push_back(drawer < 0.5 ? Task::kOpenDrawer : Task::kCloseDrawer);
+  if (flat && drawer > 0.92 && b.x() > 0.19 && b.x() < 0.33 && b.y() > -0.11 && b.y() < -0.05) t.push_back(Task::kSweepObject);
+  t.insert(t.end(), {Task::kPushRed, Task::kPushGreen, Task::kPushBlue});
+  if (flat && front && b.x() > -0.2) t.push_back(Task::kSweepLeft);
+  if (flat && front && b.x() < 0.2) t.push_back(Task::kSweepRight);
+  if (BlockInShelf(s)) t.push_back(Task::kPullOutOfShelf);
+  return t;
+}
+
 prim::Path Operator::Next(const Snapshot& s, Rng& rng, std::string* behaviour, const std::string& retry) const {
   using namespace prim;
+  // With the experts' habits: one of their task plans, as they would play it from here (drawn
+  // only when enabled, so the default stream of random numbers is the operator's without it).
+  if (o_.expert_share > 0 && rng.Bernoulli(o_.expert_share)) {
+    const std::vector<Task> feasible = ExpertFeasible(s);
+    const Task t = feasible[rng.Below(feasible.size())];
+    Snapshot intended;
+    Path p = Experts(c_).Plan(t, s, rng, &intended);
+    if (t == Task::kGraspFlat || t == Task::kGraspUpright) {
+      // Held up: put it down again somewhere on the desk.
+      const Path place = PlaceBlock(DeskSpot(rng), p.back().rpy.z(), 1.6, rng, p.back().position.z());
+      p.insert(p.end(), place.begin(), place.end());
+    }
+    if (behaviour) *behaviour = std::string("expert_") + Name(t);
+    return p;
+  }
   const double speed = o_.pace * rng.Uniform(o_.min_speed, o_.max_speed);
   const double door = s.obs[14], drawer = s.obs[15];
   const bool lost = BlockLost(s);

@@ -24,6 +24,7 @@ struct OperatorOptions {
   double offgrip_m = 0.025;           // a flat block is gripped up to this far from its centre
   double detour_probability = 0.5;    // a via point on the way to a behaviour's first waypoint
   double pause_probability = 0.15;    // a hesitation at a random waypoint
+  double expert_share = 0.0;          // a behaviour is one of the experts' task plans (their habits), not the repertoire's
   double home_probability = 0.0;      // after a behaviour, return near the arm's rest pose (where the experts start)
   double segment_scale_min = 0.8, segment_scale_max = 1.3;  // every segment's duration scaled by U(min, max)
   double retry_boost = 6.0;           // weight multiplier of a behaviour that just failed
@@ -42,6 +43,8 @@ class Operator {
 
   // The block is somewhere the arm cannot reach (fell to the floor, into the bin, ...).
   static bool BlockLost(const Snapshot& s);
+  // The tasks whose expert plan (tasks/experts.h) can start from `s` (what expert_share draws from).
+  static std::vector<Task> ExpertFeasible(const Snapshot& s);
   // Names of every behaviour Next() can choose.
   static const std::vector<std::string>& Repertoire();
 

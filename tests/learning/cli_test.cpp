@@ -134,7 +134,7 @@ TEST_CASE("pg-train: resume after SIGKILL continues to the same weights as an un
   cfg.replace(cfg.find("\"state_noise\": 0.0"), 18, "\"state_noise\": 0.1");
   // ... and the weight average and the scene-change resampling (their state is in the checkpoint
   // and the RNG).
-  cfg.insert(cfg.rfind('}'), ", \"ema\": 0.95, \"static_keep\": 0.5");
+  cfg.insert(cfg.rfind('}'), ", \"ema\": 0.95, \"static_keep\": 0.5, \"rest_goal_keep\": 0.5");
   const std::string cfg_path = (f.dir.path / "resume.json").string();
   test::WriteBytes(cfg_path, cfg);
   const std::string args = " --method lmp --data " + f.play + " --steps 400 --checkpoint-every 25 --threads 1 --seed 9 --config " + cfg_path;

@@ -164,6 +164,33 @@ TEST_CASE("ema: training is unchanged, the saved weights are the average") {
   CHECK_NOTHROW(LoadModel(avg));
 }
 
+TEST_CASE("rest_goal_keep: redraws play windows whose goal finds the arm moving; BC is untouched") {
+  Data& d = Shared();
+  auto run = [&](const std::string& name, Method m, const std::string& data, const std::string& extra) {
+    const std::string cfg = (d.dir.path / (name + ".json")).string();
+    std::string j = TinyConfig(m);
+    j.insert(j.rfind('}'), extra);
+    test::WriteBytes(cfg, j);
+    TrainOptions o;
+    o.method = m;
+    o.data = data;
+    o.steps = 30;
+    o.seed = 2;
+    o.threads = 1;
+    o.out = (d.dir.path / name).string();
+    o.config_path = cfg;
+    o.checkpoint_every = 0;
+    o.quiet = true;
+    if (m == Method::kBc) o.tasks = {TaskNames()[0]};
+    Train(o);
+    return test::ReadBytes(o.out + "/model.pt");
+  };
+  const std::string off = run("rest_off", Method::kGcbc, d.play, "");
+  CHECK(off != run("rest_on", Method::kGcbc, d.play, ", \"rest_goal_keep\": 0.1"));
+  CHECK(off == run("rest_one", Method::kGcbc, d.play, ", \"rest_goal_keep\": 1.0"));
+  CHECK(run("rest_bc_off", Method::kBc, d.expert, "") == run("rest_bc_on", Method::kBc, d.expert, ", \"rest_goal_keep\": 0.1"));
+}
+
 TEST_CASE("Trained models act as rollout::Policy objects: seeded, bounded, replanning") {
   Data& d = Shared();
   const Run lmp = TrainTiny(d.dir.path, "pol_lmp", Method::kLmp, d.play, 20);

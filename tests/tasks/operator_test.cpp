@@ -2,6 +2,8 @@
 // not which one; home_probability sends the arm back near its rest pose after a behaviour.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+
 #include "tasks/experts.h"
 #include "tasks/operator.h"
 #include "test_util.h"
@@ -60,4 +62,32 @@ TEST_CASE("operator: home_probability ends behaviours near the rest pose", "[tas
   }
   CHECK(n_always == 30);
   CHECK(n_never < 10);
+}
+
+TEST_CASE("operator: expert_share plays the experts' task plans where they can start", "[tasks][operator]") {
+  robot::Controller c(test::ShippedModel());
+  Rng start_rng(5);
+  const Snapshot s = Snap(c, c.InitialState(0.01, start_rng));
+  // The initial scene: block flat on the desk, door and drawer closed.
+  const std::vector<Task> f = Operator::ExpertFeasible(s);
+  auto has = [&](Task t) { return std::find(f.begin(), f.end(), t) != f.end(); };
+  CHECK(has(Task::kOpenSliding));
+  CHECK(has(Task::kOpenDrawer));
+  CHECK(has(Task::kPushRed));
+  CHECK_FALSE(has(Task::kCloseSliding));
+  CHECK_FALSE(has(Task::kPullOutOfShelf));
+  CHECK_FALSE(has(Task::kGraspLift));
+  OperatorOptions all, none;
+  all.expert_share = 1.0;
+  int experts = 0, repertoire = 0;
+  for (uint64_t seed = 0; seed < 20; ++seed) {
+    Rng r0(seed), r1(seed);
+    std::string a, b;
+    Operator(c, all).Next(s, r0, &a);
+    Operator(c, none).Next(s, r1, &b);
+    experts += a.rfind("expert_", 0) == 0;
+    repertoire += b.rfind("expert_", 0) == 0;
+  }
+  CHECK(experts == 20);
+  CHECK(repertoire == 0);
 }
