@@ -199,6 +199,7 @@ std::string OperatorJson(const tasks::OperatorOptions& o) {
       {"fidget_probability", o.fidget_probability}, {"noise_m", o.noise_m}, {"offgrip_m", o.offgrip_m},
       {"detour_probability", o.detour_probability}, {"pause_probability", o.pause_probability},
       {"home_probability", o.home_probability}, {"expert_share", o.expert_share},
+      {"rest_seconds", o.rest_seconds},
       {"segment_scale_min", o.segment_scale_min}, {"segment_scale_max", o.segment_scale_max},
       {"retry_boost", o.retry_boost}};
   return j.dump();
@@ -352,6 +353,7 @@ int CollectMain(int argc, char** argv) {
   op("--op-detour", &oper.detour_probability, "Probability of a via point before a behaviour's first waypoint", 0, 1);
   op("--op-pause", &oper.pause_probability, "Probability of a hesitation at a random waypoint", 0, 1);
   op("--op-expert-share", &oper.expert_share, "Probability that a behaviour is one of the experts' task plans", 0, 1);
+  op("--op-rest", &oper.rest_seconds, "After each behaviour the arm rests U(0.3, this) seconds (0 = no rest)", 0, 10);
   op("--op-home", &oper.home_probability, "Probability of returning near the rest pose after a behaviour", 0, 1);
   op("--op-segment-min", &oper.segment_scale_min, "Each path segment's duration is scaled by U(min, max): min", 0.2, 5);
   op("--op-segment-max", &oper.segment_scale_max, "... max", 0.2, 5);

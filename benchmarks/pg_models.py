@@ -54,7 +54,8 @@ class PgNet(nn.Module):
         self.goal_proprio = c.get("goal_proprio", 1)
         g_state = F_DIM if self.goal_proprio else F_DIM - self.proprio
         gd = 0 if method in ("bc", "mtbc") else (g_state if obs == "state" else c["image_embed"])
-        pin = fd + gd + (c["z_dim"] if method == "lmp" else 0) + (NUM_TASKS if method == "mtbc" else 0)
+        self.goal_delta = c.get("goal_delta", 0) if obs == "state" else 0
+        pin = fd + gd * (2 if self.goal_delta else 1) + (c["z_dim"] if method == "lmp" else 0) + (NUM_TASKS if method == "mtbc" else 0)
         if method == "lmp":
             H = c["encoder_hidden"]
             if c.get("encoder_mlp", 0):
@@ -120,9 +121,13 @@ class PgNet(nn.Module):
     def policy_input(self, feats, goal=None, z=None, task=None):
         B, T = feats.shape[:2]
         parts = [feats]
-        for extra in (goal, z):
-            if extra is not None:
-                parts.append(extra.unsqueeze(1).expand(B, T, extra.shape[-1]))
+        if goal is not None:
+            parts.append(goal.unsqueeze(1).expand(B, T, goal.shape[-1]))
+            if self.goal_delta:
+                now = feats if self.goal_proprio else feats[..., self.proprio :]
+                parts.append(goal.unsqueeze(1) - now)
+        if z is not None:
+            parts.append(z.unsqueeze(1).expand(B, T, z.shape[-1]))
         if task is not None:
             parts.append(F.one_hot(task, NUM_TASKS).float().unsqueeze(1).expand(B, T, NUM_TASKS))
         return torch.cat(parts, -1)

@@ -86,6 +86,7 @@ void CommonFields(CommonConfig& c, std::vector<Field>& f) {
   I("label_lead", c.label_lead, 0, 300);
   I("image_embed", c.image_embed, 1, 4096);
   I("goal_proprio", c.goal_proprio, 0, 1);
+  I("goal_delta", c.goal_delta, 0, 1);
   D("relative_pos", c.relative_pos, 0.0, 1.0);
   D("relative_rot", c.relative_rot, 0.0, 3.2);
   D("max_target_m", c.max_target_m, 0.0, 10.0);

@@ -90,6 +90,9 @@ struct CommonConfig {
   // says what the scene should become, not where the arm happens to be at the window's end (the
   // rgb goal is the image embedding only, as in the paper).
   int goal_proprio = 1;
+  // goal_delta = 1 (lmp, gcbc, state): the policy also reads goal - state (feature-wise, over the
+  // goal's features), so what must still change is an input rather than something to infer.
+  int goal_delta = 0;
   // Action frame. With relative_pos / relative_rot > 0 the end-effector position (3) / orientation
   // (3) targets are learned relative to the current end-effector pose, over +-relative_pos m /
   // +-relative_rot rad (0.08 and 0.5 give 0.6 mm and 3.9 mrad bins); the fingers stay absolute.

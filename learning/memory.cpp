@@ -34,6 +34,7 @@ MemoryEstimate EstimateTraining(const AnyConfig& config, ObsKind obs, int img_h,
   int64_t gd = 0;
   if (UsesPlay(config.method)) gd = rgb ? c.image_embed : (c.goal_proprio ? F : F - P);
   int64_t pin = fd + gd;
+  if (c.goal_delta && !rgb) pin += gd;
   if (config.method == Method::kLmp) pin += config.lmp.z_dim;
   if (config.method == Method::kMtbc) pin += kNumTasks;
   const int64_t H = c.policy_hidden, L = c.policy_layers, out = kActionDim * 3 * c.mixtures;

@@ -24,6 +24,7 @@ int NetSpec::goal_dim() const {
 }
 int NetSpec::policy_in() const {
   int n = feat_dim() + goal_dim();
+  if (config.common().goal_delta && obs == ObsKind::kState) n += goal_dim();
   if (method() == Method::kLmp) n += config.lmp.z_dim;
   if (method() == Method::kMtbc) n += kNumTasks;
   return n;
@@ -172,7 +173,14 @@ torch::Tensor NetImpl::PolicyInput(const torch::Tensor& feats, const torch::Tens
                                    const torch::Tensor& task) {
   const int64_t B = feats.size(0), T = feats.size(1);
   std::vector<torch::Tensor> parts{feats};
-  if (goal.defined()) parts.push_back(goal.unsqueeze(1).expand({B, T, goal.size(-1)}));
+  if (goal.defined()) {
+    parts.push_back(goal.unsqueeze(1).expand({B, T, goal.size(-1)}));
+    const CommonConfig& c = spec_.config.common();
+    if (c.goal_delta && spec_.obs == ObsKind::kState) {
+      const torch::Tensor now = c.goal_proprio ? feats : feats.slice(-1, ProprioDim(c));
+      parts.push_back(goal.unsqueeze(1) - now);
+    }
+  }
   if (z.defined()) parts.push_back(z.unsqueeze(1).expand({B, T, z.size(-1)}));
   if (task.defined()) {
     const torch::Tensor oh = F::one_hot(task, kNumTasks).to(torch::kFloat32);

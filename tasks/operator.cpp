@@ -76,6 +76,7 @@ prim::Path Operator::Next(const Snapshot& s, Rng& rng, std::string* behaviour, c
       p.insert(p.end(), place.begin(), place.end());
     }
     if (behaviour) *behaviour = std::string("expert_") + Name(t);
+    if (o_.rest_seconds > 0) p.push_back({p.back().position, p.back().rpy, p.back().fingers, rng.Uniform(0.3, std::max(0.3, o_.rest_seconds))});
     return p;
   }
   const double speed = o_.pace * rng.Uniform(o_.min_speed, o_.max_speed);
@@ -324,6 +325,7 @@ prim::Path Operator::Next(const Snapshot& s, Rng& rng, std::string* behaviour, c
     p.push_back(home);
     p.push_back({home.position, home.rpy, home.fingers, rng.Uniform(0.1, 0.6)});
   }
+  if (o_.rest_seconds > 0) p.push_back({p.back().position, p.back().rpy, p.back().fingers, rng.Uniform(0.3, std::max(0.3, o_.rest_seconds))});
   return p;
 }
 

@@ -25,6 +25,7 @@ struct OperatorOptions {
   double detour_probability = 0.5;    // a via point on the way to a behaviour's first waypoint
   double pause_probability = 0.15;    // a hesitation at a random waypoint
   double expert_share = 0.0;          // a behaviour is one of the experts' task plans (their habits), not the repertoire's
+  double rest_seconds = 0.0;          // > 0: after each behaviour the arm rests U(0.3, rest_seconds) s (choosing the next goal)
   double home_probability = 0.0;      // after a behaviour, return near the arm's rest pose (where the experts start)
   double segment_scale_min = 0.8, segment_scale_max = 1.3;  // every segment's duration scaled by U(min, max)
   double retry_boost = 6.0;           // weight multiplier of a behaviour that just failed

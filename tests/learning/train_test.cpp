@@ -336,10 +336,11 @@ TEST_CASE("Closed-loop validation during training keeps the best-validated weigh
 TEST_CASE("Memory estimate: the parameter count is the network's, the default configs fit in a few hundred MB") {
   for (Method m : {Method::kLmp, Method::kGcbc, Method::kBc, Method::kMtbc}) {
     for (ObsKind obs : {ObsKind::kState, ObsKind::kRgb}) {
-      for (int variant = 0; variant < 2; ++variant) {
+      for (int variant = 0; variant < 4; ++variant) {
         NetSpec spec;
-        spec.config = variant == 0 ? DefaultConfig(m) : PaperConfig(m);
-        if (variant == 1) spec.config.common().goal_proprio = 0;
+        spec.config = variant == 1 ? PaperConfig(m) : DefaultConfig(m);
+        if (variant == 1 || variant == 3) spec.config.common().goal_proprio = 0;
+        if (variant >= 2) spec.config.common().goal_delta = 1;
         spec.obs = obs;
         spec.img_h = spec.img_w = obs == ObsKind::kRgb ? 64 : 0;
         const int F = FeatureDim(spec.config.common());

@@ -91,3 +91,25 @@ TEST_CASE("operator: expert_share plays the experts' task plans where they can s
   CHECK(experts == 20);
   CHECK(repertoire == 0);
 }
+
+TEST_CASE("operator: rest_seconds ends every behaviour with the arm held still", "[tasks][operator]") {
+  robot::Controller c(test::ShippedModel());
+  Rng start_rng(6);
+  const Snapshot s = Snap(c, c.InitialState(0.01, start_rng));
+  for (double share : {0.0, 1.0}) {
+    OperatorOptions o;
+    o.rest_seconds = 1.0;
+    o.expert_share = share;
+    for (uint64_t seed = 0; seed < 20; ++seed) {
+      Rng r(seed);
+      const prim::Path p = Operator(c, o).Next(s, r);
+      REQUIRE(p.size() >= 2);
+      const robot::Waypoint &a = p[p.size() - 2], &b = p.back();
+      CHECK(a.position == b.position);
+      CHECK(a.rpy == b.rpy);
+      CHECK(a.fingers == b.fingers);
+      CHECK(b.seconds >= 0.3);
+      CHECK(b.seconds <= 1.0);
+    }
+  }
+}
