@@ -128,27 +128,32 @@ TEST_CASE("Same seed -> identical weights, another seed -> different, and save -
   CHECK(l1.kl.item<float>() == l2.kl.item<float>());
 }
 
+// Trains a tiny model with the tiny config plus `extra` (JSON members) into DIR/name (seed 2, one
+// thread); bc trains the first task only. Returns the model's directory (bc: the task's).
+static std::string TrainExtra(Data& d, const std::string& name, Method m, const std::string& extra, int64_t steps) {
+  const std::string cfg = (d.dir.path / (name + ".json")).string();
+  std::string j = TinyConfig(m);
+  j.insert(j.rfind('}'), extra);
+  test::WriteBytes(cfg, j);
+  TrainOptions o;
+  o.method = m;
+  o.data = m == Method::kBc || m == Method::kMtbc ? d.expert : d.play;
+  o.steps = steps;
+  o.seed = 2;
+  o.threads = 1;
+  o.out = (d.dir.path / name).string();
+  o.config_path = cfg;
+  o.checkpoint_every = 0;
+  o.quiet = true;
+  if (m == Method::kBc) o.tasks = {TaskNames()[0]};
+  Train(o);
+  return m == Method::kBc ? o.out + "/" + TaskNames()[0] : o.out;
+}
+
 TEST_CASE("ema: training is unchanged, the saved weights are the average") {
   Data& d = Shared();
-  auto run = [&](const std::string& name, const std::string& extra) {
-    const std::string cfg = (d.dir.path / (name + ".json")).string();
-    std::string j = TinyConfig(Method::kGcbc);
-    j.insert(j.rfind('}'), extra);
-    test::WriteBytes(cfg, j);
-    TrainOptions o;
-    o.method = Method::kGcbc;
-    o.data = d.play;
-    o.steps = 60;
-    o.seed = 2;
-    o.threads = 1;
-    o.out = (d.dir.path / name).string();
-    o.config_path = cfg;
-    o.checkpoint_every = 0;
-    o.quiet = true;
-    Train(o);
-    return o.out;
-  };
-  const std::string plain = run("ema_off", ""), avg = run("ema_on", ", \"ema\": 0.9");
+  const std::string plain = TrainExtra(d, "ema_off", Method::kGcbc, "", 60);
+  const std::string avg = TrainExtra(d, "ema_on", Method::kGcbc, ", \"ema\": 0.9", 60);
   // The metrics (losses of the trained weights, validation loss included) are identical ...
   auto losses = [](const std::string& dir) {
     std::vector<double> v;
@@ -166,29 +171,15 @@ TEST_CASE("ema: training is unchanged, the saved weights are the average") {
 
 TEST_CASE("rest_goal_keep: redraws play windows whose goal finds the arm moving; BC is untouched") {
   Data& d = Shared();
-  auto run = [&](const std::string& name, Method m, const std::string& data, const std::string& extra) {
-    const std::string cfg = (d.dir.path / (name + ".json")).string();
-    std::string j = TinyConfig(m);
-    j.insert(j.rfind('}'), extra);
-    test::WriteBytes(cfg, j);
-    TrainOptions o;
-    o.method = m;
-    o.data = data;
-    o.steps = 30;
-    o.seed = 2;
-    o.threads = 1;
-    o.out = (d.dir.path / name).string();
-    o.config_path = cfg;
-    o.checkpoint_every = 0;
-    o.quiet = true;
-    if (m == Method::kBc) o.tasks = {TaskNames()[0]};
-    Train(o);
-    return test::ReadBytes(o.out + "/model.pt");
+  auto model = [&](const std::string& name, Method m, const std::string& extra) {
+    const std::string bytes = test::ReadBytes(TrainExtra(d, name, m, extra, 30) + "/model.pt");
+    REQUIRE(bytes.size() > 1000);  // a model was written where it is read
+    return bytes;
   };
-  const std::string off = run("rest_off", Method::kGcbc, d.play, "");
-  CHECK(off != run("rest_on", Method::kGcbc, d.play, ", \"rest_goal_keep\": 0.1"));
-  CHECK(off == run("rest_one", Method::kGcbc, d.play, ", \"rest_goal_keep\": 1.0"));
-  CHECK(run("rest_bc_off", Method::kBc, d.expert, "") == run("rest_bc_on", Method::kBc, d.expert, ", \"rest_goal_keep\": 0.1"));
+  const std::string off = model("rest_off", Method::kGcbc, "");
+  CHECK(off != model("rest_on", Method::kGcbc, ", \"rest_goal_keep\": 0.1"));
+  CHECK(off == model("rest_one", Method::kGcbc, ", \"rest_goal_keep\": 1.0"));
+  CHECK(model("rest_bc_off", Method::kBc, "") == model("rest_bc_on", Method::kBc, ", \"rest_goal_keep\": 0.1"));
 }
 
 TEST_CASE("Trained models act as rollout::Policy objects: seeded, bounded, replanning") {
