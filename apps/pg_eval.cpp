@@ -147,22 +147,50 @@ std::string ConfigJson(const Options& o, const std::vector<eval::ModelInfo>& ms,
   return s;
 }
 
-void WriteReports(const std::string& out, const std::vector<eval::RolloutRecord>& records,
-                  const std::vector<eval::ModelInfo>& ms, const std::string& config, bool robustness) {
+// The files of an evaluation directory, written as one group (core/files.h FileGroup): nothing
+// is renamed into place until every file was written, so a full disk or a failure leaves the
+// previous set whole; at the commit, the set's files this run does not write (e.g. an older run's
+// robustness plots, or its reports when this run is a shard) are removed, so the directory never
+// mixes two runs.
+class EvalOutputs {
+ public:
+  explicit EvalOutputs(std::string out) : out_(std::move(out)) {}
+  void Add(const std::string& name, const std::string& bytes) {
+    group_.Add(out_ + "/" + name, bytes);
+    written_.insert(name);
+  }
+  void Commit() {
+    static const char* kSet[] = {"models.json", "records.csv", "config.json", "results.md", "summary.csv",
+                                 "results.json", "robustness.png", "robustness_per_task.png"};
+    for (const char* n : kSet)
+      if (!written_.count(n)) std::filesystem::remove(out_ + "/" + n);
+    group_.Commit();
+  }
+
+ private:
+  std::string out_;
+  FileGroup group_;
+  std::set<std::string> written_;
+};
+
+// Adds the reports (results.md, summary.csv, results.json, robustness plots) to `files`; returns
+// results.md's text.
+std::string AddReports(EvalOutputs* files, const std::vector<eval::RolloutRecord>& records,
+                       const std::vector<eval::ModelInfo>& ms, const std::string& config, bool robustness) {
   const auto summary = eval::Summarize(records, ms);
   const std::string title = robustness ? "Robustness to end-effector perturbation" : "18-task evaluation";
   const std::string md = eval::ReportMarkdown(summary, title);
-  WriteFileAtomic(out + "/results.md", md);
-  WriteFileAtomic(out + "/summary.csv", eval::SummaryCsv(summary));
-  WriteFileAtomic(out + "/results.json", eval::ReportJson(summary, records, config));
+  files->Add("results.md", md);
+  files->Add("summary.csv", eval::SummaryCsv(summary));
+  files->Add("results.json", eval::ReportJson(summary, records, config));
   std::set<double> levels;
   for (const auto& r : records) levels.insert(r.perturb_m);
   if (levels.size() > 1) {
     const auto a = eval::PlotRobustness(summary), b = eval::PlotRobustnessPerTask(summary);
-    WriteFileAtomic(out + "/robustness.png", std::string(a.begin(), a.end()));
-    WriteFileAtomic(out + "/robustness_per_task.png", std::string(b.begin(), b.end()));
+    files->Add("robustness.png", std::string(a.begin(), a.end()));
+    files->Add("robustness_per_task.png", std::string(b.begin(), b.end()));
   }
-  std::fputs(md.c_str(), stdout);
+  return md;
 }
 
 // A policy wrapper that keeps the images it was shown (for videos).
@@ -522,10 +550,13 @@ int EvalMain(int argc, char** argv) {
                           " jobs (job " + std::to_string(missing) + " is missing)");
     }
     const std::string config = ReadJsonText(o.merge[0] + "/config.json");
-    WriteFileAtomic(o.out + "/models.json", models_json);
-    WriteFileAtomic(o.out + "/records.csv", eval::RecordsCsv(all));
-    WriteFileAtomic(o.out + "/config.json", config);
-    WriteReports(o.out, all, ms, config, robustness);
+    EvalOutputs files(o.out);
+    files.Add("models.json", models_json);
+    files.Add("records.csv", eval::RecordsCsv(all));
+    files.Add("config.json", config);
+    const std::string md = AddReports(&files, all, ms, config, robustness);
+    files.Commit();
+    std::fputs(md.c_str(), stdout);
     return 0;
   }
 
@@ -582,16 +613,20 @@ int EvalMain(int argc, char** argv) {
   const auto records = eval::RunEvaluation(model, ms, instances, o.eval,
                                            [&](int64_t done, int64_t) { progress.Update(done); }, camera);
   progress.Finish();
-  WriteFileAtomic(o.out + "/models.json", ModelsJson(infos));
-  WriteFileAtomic(o.out + "/records.csv", eval::RecordsCsv(records));
-  WriteFileAtomic(o.out + "/config.json", config + "\n");
+  EvalOutputs files(o.out);
+  files.Add("models.json", ModelsJson(infos));
+  files.Add("records.csv", eval::RecordsCsv(records));
+  files.Add("config.json", config + "\n");
   if (o.eval.shards > 1) {
+    files.Commit();
     std::printf("%s: wrote %lld of %lld rollouts (shard %d/%d) to %s; combine the parts with --merge\n", kApp,
                 static_cast<long long>(records.size()), static_cast<long long>(total_jobs), o.eval.shard, o.eval.shards,
                 o.out.c_str());
     return 0;
   }
-  WriteReports(o.out, records, infos, config, robustness);
+  const std::string md = AddReports(&files, records, infos, config, robustness);
+  files.Commit();
+  std::fputs(md.c_str(), stdout);
   if (o.video > 0) return Videos(o, model, ms, instances, records);
   return 0;
 }

@@ -3,9 +3,11 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <map>
 #include <sstream>
 
 #include "core/error.h"
+#include "hardening/disk.h"
 #include "test_util.h"
 
 using namespace pg;
@@ -208,4 +210,47 @@ TEST_CASE("records.csv: model paths with commas, quotes and line breaks survive 
   } catch (const Error& e) {
     CHECK(std::string(e.what()).rfind("r.csv:", 0) == 0);
   }
+}
+
+namespace {
+// Every file of an evaluation directory and its bytes.
+std::map<std::string, std::string> DirFiles(const fs::path& d) {
+  std::map<std::string, std::string> m;
+  for (const auto& e : fs::directory_iterator(d))
+    if (e.is_regular_file()) m[e.path().filename().string()] = test::ReadBytes(e.path().string());
+  return m;
+}
+}  // namespace
+
+TEST_CASE("pg-eval writes its directory as one set: a shard run leaves no older reports beside its records",
+          "[eval][hardening16]") {
+  test::TempDir dir;
+  const std::string args = "--models builtin:replay --tasks " + Experts() + " --horizon 40 --threads 1 --out " + dir.path.string();
+  REQUIRE(test::Run(Eval(args)).exit_code == 0);
+  REQUIRE(fs::exists(dir.path / "results.json"));
+  const auto r = test::Run(Eval(args + " --shard 0/2"));
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  // The shard's records and config; the first run's reports would describe other records.
+  CHECK(fs::exists(dir.path / "records.csv"));
+  CHECK(fs::exists(dir.path / "config.json"));
+  for (const char* f : {"results.md", "summary.csv", "results.json"}) CHECK_FALSE(fs::exists(dir.path / f));
+  CHECK(test::ReadBytes((dir.path / "config.json").string()).find("\"shard\": \"0/2\"") != std::string::npos);
+}
+
+TEST_CASE("pg-eval on a full disk: exit 2, and the directory still holds the previous run, whole", "[eval][hardening16]") {
+  test::SmallDisk disk;
+  PG_REQUIRE_SMALL_DISK(disk);
+  const fs::path out = disk.dir / "ev";
+  const std::string args = "--models builtin:replay --tasks " + Experts() + " --horizon 40 --threads 1 --out " + out.string();
+  REQUIRE(test::Run(Eval(args)).exit_code == 0);
+  const auto before = DirFiles(out);
+  REQUIRE(before.count("results.json"));
+  disk.Fill(6 << 10);  // room for some of the new files, not all
+  const auto r = test::Run(Eval(args + " --seed 5"));
+  INFO(r.err);
+  CHECK(r.exit_code == 2);
+  CHECK(r.err.find("No space left on device") != std::string::npos);
+  fs::remove(disk.dir / "filler");
+  CHECK(DirFiles(out) == before);
 }
