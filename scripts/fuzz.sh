@@ -5,13 +5,13 @@
 # leaves the input in build-fuzz/crashes/<name>/; copy it into tests/fuzz/regressions/<name>/
 # (the test suite runs every file there through the same code: tests/fuzz/regressions_test.cpp).
 # Usage: scripts/fuzz.sh [SECONDS] [fuzzer ...]   (SECONDS 0: build only)
-#   (fuzzers: action_csv scene urdf state dataset)
+#   (fuzzers: action_csv scene urdf state dataset json records)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
 shift || true
 names=("$@")
-[ ${#names[@]} -gt 0 ] || names=(action_csv scene urdf state dataset)
+[ ${#names[@]} -gt 0 ] || names=(action_csv scene urdf state dataset json records)
 launcher=()
 if command -v ccache > /dev/null; then
   launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)

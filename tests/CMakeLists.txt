@@ -55,7 +55,7 @@ add_subdirectory(dataset)
 
 # Hardening (issue 11): full disks, damaged/foreign HDF5, hostile models and options, fuzz inputs.
 pg_test(test_hardening hardening/hardening_test.cpp hardening/full_disk_test.cpp hardening/fuzz_regressions_test.cpp)
-target_link_libraries(test_hardening PRIVATE pg_rollout pg_apps_common pg_dataset)
+target_link_libraries(test_hardening PRIVATE pg_rollout pg_apps_common pg_dataset pg_eval)
 target_include_directories(test_hardening PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/dataset ${CMAKE_CURRENT_SOURCE_DIR}/hardening)
 target_compile_definitions(test_hardening PRIVATE
   PG_RENDER_EXE="$<TARGET_FILE:pg-render>"

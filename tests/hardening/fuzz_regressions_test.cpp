@@ -10,7 +10,9 @@
 
 #include "apps/common.h"
 #include "core/error.h"
+#include "core/json_file.h"
 #include "dataset/dataset.h"
+#include "eval/evaluate.h"
 #include "physics/state.h"
 #include "scene/model.h"
 #include "test_util.h"
@@ -90,5 +92,17 @@ TEST_CASE("fuzz inputs: dataset reader", "[hardening][fuzz]") {
     test::WriteBytes(p, b);
     dataset::DatasetReader r(p);
     for (const auto& n : r.episode_names()) (void)r.Read(n);
+  });
+}
+
+TEST_CASE("fuzz inputs: JSON", "[hardening][fuzz]") {
+  Each("json", [](const std::string& b, const test::TempDir&) { (void)ParseJsonText(b, "fuzz.json").dump(); });
+}
+
+TEST_CASE("fuzz inputs: records.csv", "[hardening][fuzz]") {
+  Each("records", [](const std::string& b, const test::TempDir&) {
+    const auto recs = eval::ParseRecordsCsv(b, "records.csv");
+    for (const auto& r : recs) CHECK(std::isfinite(r.perturb_m));
+    CHECK(eval::RecordsCsv(eval::ParseRecordsCsv(eval::RecordsCsv(recs), "round trip")) == eval::RecordsCsv(recs));
   });
 }
