@@ -61,11 +61,11 @@ Drawn Draw(const std::vector<EpisodeData>& eps, const WindowSampler& ws, Rng& rn
       } else {
         for (int j = 0; j < c.policy_frames; ++j) po[i].push_back(static_cast<int>(rng.Below(static_cast<uint64_t>(kappa - 1))));
       }
+      const EpisodeData& e = eps[static_cast<size_t>(w[i].episode)];
+      const int64_t g = w[i].start + w[i].length - 1;  // the goal step
       // rest_goal_keep < 1 (play methods): a goal with the arm in motion is kept only with that
       // probability (after 100 draws the sample is kept).
       if (c.rest_goal_keep < 1.0 && UsesPlay(spec.method()) && tries < 100) {
-        const EpisodeData& e = eps[static_cast<size_t>(w[i].episode)];
-        const int64_t g = w[i].start + w[i].length - 1;
         if (g >= 3) {
           const float* a = e.state.data() + g * kStateDim;
           const float* b = e.state.data() + (g - 3) * kStateDim;
@@ -77,9 +77,7 @@ Drawn Draw(const std::vector<EpisodeData>& eps, const WindowSampler& ws, Rng& rn
       // (first) policy step is kept only with that probability, else drawn again.
       // (After 100 draws the sample is kept: data without any change cannot loop forever.)
       if (c.static_keep >= 1.0 || !UsesPlay(spec.method()) || tries >= 100) break;
-      const EpisodeData& e = eps[static_cast<size_t>(w[i].episode)];
-      if (SceneChanges(e.state.data() + (w[i].start + po[i].front()) * kStateDim,
-                       e.state.data() + (w[i].start + w[i].length - 1) * kStateDim))
+      if (SceneChanges(e.state.data() + (w[i].start + po[i].front()) * kStateDim, e.state.data() + g * kStateDim))
         break;
       if (rng.Uniform(0.0, 1.0) < c.static_keep) break;
     }

@@ -19,7 +19,6 @@ constexpr double kButtonY = 0.20, kButtonPressZ = 0.83, kButtonAboveZ = 0.93;
 constexpr double kFlatGraspZ = kDeskTopZ + kBlockHalfShort + 0.003;    // TCP for a flat block
 constexpr double kUprightGraspZ = kDeskTopZ + 2 * kBlockHalfLong - 0.025;
 constexpr double kOpen = 0.038, kClosed = 0.0;
-constexpr double kExpertPace = 1.6;
 
 robot::Waypoint W(const Eigen::Vector3d& p, double yaw, double fingers, double seconds) {
   return {p, Eigen::Vector3d(0, 0, yaw), fingers, seconds};

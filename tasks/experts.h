@@ -42,6 +42,9 @@ Path StandUp(const Snapshot& s, const Eigen::Vector2d& where, double roll, doubl
 Path GoHome(const robot::Controller& c, double speed);
 }  // namespace prim
 
+// The experts run the primitives this many times faster than their nominal timings.
+constexpr double kExpertPace = 1.6;
+
 class Experts {
  public:
   // `lead`: control steps the commanded target runs ahead of the planned path (robot::Interpolate).

@@ -63,6 +63,11 @@ std::vector<Task> Operator::ExpertFeasible(const Snapshot& s) {
 
 prim::Path Operator::Next(const Snapshot& s, Rng& rng, std::string* behaviour, const std::string& retry) const {
   using namespace prim;
+  // rest_seconds > 0: the arm held still where the behaviour ended (drawn only when enabled).
+  auto rest = [&](Path* p) {
+    if (o_.rest_seconds > 0)
+      p->push_back({p->back().position, p->back().rpy, p->back().fingers, rng.Uniform(0.3, std::max(0.3, o_.rest_seconds))});
+  };
   // With the experts' habits: one of their task plans, as they would play it from here (drawn
   // only when enabled, so the default stream of random numbers is the operator's without it).
   if (o_.expert_share > 0 && rng.Bernoulli(o_.expert_share)) {
@@ -72,11 +77,11 @@ prim::Path Operator::Next(const Snapshot& s, Rng& rng, std::string* behaviour, c
     Path p = Experts(c_).Plan(t, s, rng, &intended);
     if (t == Task::kGraspFlat || t == Task::kGraspUpright) {
       // Held up: put it down again somewhere on the desk.
-      const Path place = PlaceBlock(DeskSpot(rng), p.back().rpy.z(), 1.6, rng, p.back().position.z());
+      const Path place = PlaceBlock(DeskSpot(rng), p.back().rpy.z(), kExpertPace, rng, p.back().position.z());
       p.insert(p.end(), place.begin(), place.end());
     }
     if (behaviour) *behaviour = std::string("expert_") + Name(t);
-    if (o_.rest_seconds > 0) p.push_back({p.back().position, p.back().rpy, p.back().fingers, rng.Uniform(0.3, std::max(0.3, o_.rest_seconds))});
+    rest(&p);
     return p;
   }
   const double speed = o_.pace * rng.Uniform(o_.min_speed, o_.max_speed);
@@ -325,7 +330,7 @@ prim::Path Operator::Next(const Snapshot& s, Rng& rng, std::string* behaviour, c
     p.push_back(home);
     p.push_back({home.position, home.rpy, home.fingers, rng.Uniform(0.1, 0.6)});
   }
-  if (o_.rest_seconds > 0) p.push_back({p.back().position, p.back().rpy, p.back().fingers, rng.Uniform(0.3, std::max(0.3, o_.rest_seconds))});
+  rest(&p);
   return p;
 }
 

@@ -44,6 +44,16 @@ std::string OneDemoPerTask(const fs::path& dir) {
   return expert;
 }
 
+// Trains a tiny model for 2 steps on one thread with the tiny config: `args` names the method,
+// data and --out. Requires success.
+void TrainTinyCli(const fs::path& dir, const std::string& args) {
+  const std::string cfg = (dir / "tiny_cli.json").string();
+  test::WriteBytes(cfg, test::TinyConfigJson(false));
+  const auto t = test::Run(kTrain + " " + args + " --steps 2 --threads 1 --config " + cfg);
+  INFO(t.err);
+  REQUIRE(t.exit_code == 0);
+}
+
 }  // namespace
 
 TEST_CASE("issue 16: integer options are decimal only, bounded, and unsigned ones refuse a sign", "[hardening16]") {
@@ -399,14 +409,10 @@ TEST_CASE("issue 16: a run or output directory has one writer at a time (flock)"
 TEST_CASE("issue 16: the image size travels with an rgb model (a 64x64 model is evaluated with 64x64 images)",
           "[hardening16]") {
   test::TempDir dir;
-  const std::string play = (dir.path / "play.h5").string(), cfg = (dir.path / "tiny.json").string();
+  const std::string play = (dir.path / "play.h5").string();
   test::WriteTinyPlay(play, 4, 100, 64);
-  test::WriteBytes(cfg, test::TinyConfigJson(false));
   const std::string out = (dir.path / "rgb").string();
-  const auto t = test::Run(kTrain + " --method gcbc --obs rgb --data " + play + " --steps 2 --threads 1 --out " + out +
-                           " --config " + cfg);
-  INFO(t.err);
-  REQUIRE(t.exit_code == 0);
+  TrainTinyCli(dir.path, "--method gcbc --obs rgb --data " + play + " --out " + out);
   const std::string expert = OneDemoPerTask(dir.path);
   const auto r = test::Run(kEval + " --models " + out + " --tasks " + expert + " --only open_drawer --horizon 3 --threads 1 --out " +
                            (dir.path / "e").string());
@@ -433,14 +439,10 @@ TEST_CASE("issue 16: pg-train estimates a config's memory and refuses one that c
 TEST_CASE("issue 16: a bc run directory missing a task is refused before any rollout, naming the task",
           "[hardening16]") {
   test::TempDir dir;
-  const std::string demos = (dir.path / "demos.h5").string(), cfg = (dir.path / "tiny.json").string();
+  const std::string demos = (dir.path / "demos.h5").string();
   test::WriteTinyExpert(demos, 3, 2, 30);
-  test::WriteBytes(cfg, test::TinyConfigJson(false));
   const std::string bc = (dir.path / "bc").string();
-  const auto t = test::Run(kTrain + " --method bc --tasks grasp_lift --data " + demos + " --steps 2 --threads 1 --out " + bc +
-                           " --config " + cfg);
-  INFO(t.err);
-  REQUIRE(t.exit_code == 0);
+  TrainTinyCli(dir.path, "--method bc --tasks grasp_lift --data " + demos + " --out " + bc);
   const std::string expert = OneDemoPerTask(dir.path);
   const std::string out = (dir.path / "e").string();
   Refused(kEval, "--models " + bc + " --tasks " + expert + " --only grasp_lift,grasp_flat --horizon 3 --threads 1 --out " + out,
