@@ -55,6 +55,7 @@ struct Options {
   int64_t job = -1;
   bool action_mode = false, plan_mean = false;  // learned policies: deterministic actions / plans
   double sample_noise = -1;                      // >= 0: overrides the models' sample_noise
+  int chunk_exec = 0;                            // > 0: overrides the models' chunk_exec
   std::string only;  // comma-separated task names: evaluate only these (tuning); empty = all 18
   eval::EvalOptions eval;
 };
@@ -122,7 +123,7 @@ std::string ModelIdentity(const std::string& dir) {
 // The identity of an evaluation: every setting a part's records depend on. --merge refuses parts
 // whose identities differ (naming the key); threads, shard K and git may differ.
 const char* const kIdentityKeys[] = {"command", "tasks_hash", "split", "seed", "horizon", "stop_on_success",
-                                     "action_mode", "plan_mean", "sample_noise", "only", "levels", "model_ids",
+                                     "action_mode", "plan_mean", "sample_noise", "chunk_exec", "only", "levels", "model_ids",
                                      "instances", "jobs", "shards"};
 
 std::string ConfigJson(const Options& o, const std::vector<eval::ModelInfo>& ms, const std::string& tasks_hash,
@@ -132,7 +133,8 @@ std::string ConfigJson(const Options& o, const std::vector<eval::ModelInfo>& ms,
                   std::to_string(o.eval.horizon) + ", \"stop_on_success\": " + (o.eval.stop_on_success ? "true" : "false") +
                   ", \"action_mode\": " + (o.action_mode ? "true" : "false") + ", \"plan_mean\": " +
                   (o.plan_mean ? "true" : "false") + ", \"sample_noise\": " +
-                  (o.sample_noise >= 0 ? Num(o.sample_noise) : std::string("null")) + ", \"only\": " + JsonString(o.only) +
+                  (o.sample_noise >= 0 ? Num(o.sample_noise) : std::string("null")) + ", \"chunk_exec\": " +
+                  (o.chunk_exec > 0 ? std::to_string(o.chunk_exec) : std::string("null")) + ", \"only\": " + JsonString(o.only) +
                   ", \"levels\": [";
   for (size_t i = 0; i < o.eval.levels.size(); ++i) s += (i ? ", " : "") + Num(o.eval.levels[i]);
   s += "], \"models\": [";
@@ -327,7 +329,8 @@ int Videos(const Options& o, const std::shared_ptr<const scene::Model>& model, c
 
 #ifdef PG_WITH_LEARNING
 // A pg-train run directory: what it is (config.json) and its policies (learning::LoadPolicies).
-eval::LoadedModel LoadTrained(const std::string& dir, int threads, bool action_mode, bool plan_mean, double sample_noise) {
+eval::LoadedModel LoadTrained(const std::string& dir, int threads, bool action_mode, bool plan_mean, double sample_noise,
+                              int chunk_exec) {
   const std::string path = dir + "/config.json";
   // Size and depth capped, and sealed by pg-train (content_hash): an edited config.json is refused.
   const nlohmann::ordered_json j = CheckJsonSeal(ReadJsonFile(path), path);
@@ -371,6 +374,7 @@ eval::LoadedModel LoadTrained(const std::string& dir, int threads, bool action_m
   po.action_mode = action_mode;
   po.sample_noise = sample_noise;
   po.plan_mean = plan_mean;
+  po.chunk_exec = chunk_exec;
   m.factory = std::shared_ptr<rollout::PolicyFactory>(learning::LoadPolicies(dir, po));
   return m;
 }
@@ -424,6 +428,8 @@ int EvalMain(int argc, char** argv) {
   app.add_flag("--action-mode", o.action_mode, "Learned policies act with the mode of their action distribution "
                "instead of a sample");
   app.add_flag("--plan-mean", o.plan_mean, "Play-LMP uses the proposal's mean plan instead of a sample");
+  app.add_option("--chunk-exec", o.chunk_exec, "Learned policies with action chunks (config 'chunk'): execute this many "
+                 "actions of each chunk before drawing the next (default: the model's chunk_exec)")->check(apps::Int(1, 64));
   app.add_option("--scene", o.scene, "Scene file")->capture_default_str();
   try {
     app.parse(argc, argv);
@@ -566,7 +572,7 @@ int EvalMain(int argc, char** argv) {
   robot::Controller ctrl(model);
 #ifdef PG_WITH_LEARNING
   // Batch-1 policy steps on every worker thread: one torch thread each (torch's count is global).
-  eval::RegisterTrainedModelLoader([&o](const std::string& dir, int) { return LoadTrained(dir, 1, o.action_mode, o.plan_mean, o.sample_noise); });
+  eval::RegisterTrainedModelLoader([&o](const std::string& dir, int) { return LoadTrained(dir, 1, o.action_mode, o.plan_mean, o.sample_noise, o.chunk_exec); });
 #endif
   std::vector<eval::LoadedModel> ms;
   std::vector<eval::ModelInfo> infos;

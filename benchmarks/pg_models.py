@@ -75,7 +75,7 @@ class PgNet(nn.Module):
             self.policy_mlp = nn.ModuleList([nn.Linear(a, b) for a, b in zip(dims[:-1], dims[1:])])
         else:
             self.policy_rnn = nn.GRU(pin, c["policy_hidden"], num_layers=c["policy_layers"], batch_first=True)
-        self.policy_out = nn.Linear(c["policy_hidden"], ACTION_DIM * 3 * c["mixtures"])
+        self.policy_out = nn.Linear(c["policy_hidden"], c.get("chunk", 1) * ACTION_DIM * 3 * c["mixtures"])
         self.register_buffer("norm_mean", torch.zeros(F_DIM))
         self.register_buffer("norm_std", torch.ones(F_DIM))
 
@@ -140,8 +140,11 @@ class PgNet(nn.Module):
         else:
             out, h = self.policy_rnn(inp, h)
         o = self.policy_out(out)
-        o = o.view(*o.shape[:-1], ACTION_DIM, 3 * self.c["mixtures"])
+        # With action chunks (config "chunk" k > 1): k steps' dimensions, step-major (step i at 8i..8i+7).
+        o = o.view(*o.shape[:-1], self.c.get("chunk", 1) * ACTION_DIM, 3 * self.c["mixtures"])
         logits, means, log_scales = o.chunk(3, -1)
+        if self.c.get("joint_mixture", 0):  # one set of weights (dimension 0's) for every dimension
+            logits = logits[..., :1, :].expand_as(logits)
         return (logits, means, log_scales), h
 
     def loss(self, states, actions, eps=None, task=None, images=None):

@@ -92,6 +92,9 @@ void CommonFields(CommonConfig& c, std::vector<Field>& f) {
   D("max_target_m", c.max_target_m, 0.0, 10.0);
   D("sample_noise", c.sample_noise, 0.0, 10.0);
   I("replan_every", c.replan_every, 1, 100000);
+  I("chunk", c.chunk, 1, 64);
+  I("chunk_exec", c.chunk_exec, 0, 64);
+  I("joint_mixture", c.joint_mixture, 0, 1);
   I("log_every", c.log_every, 1, 1000000);
   I("val_every", c.val_every, 0, 1000000);
   I("val_batches", c.val_batches, 1, 1000);
@@ -183,6 +186,11 @@ void ValidateConfig(const AnyConfig& config, const std::string& where) {
   if (k.policy_frames > k.kappa_low - 1)
     Fail(where, "key 'policy_frames': " + std::to_string(k.policy_frames) + " is more than the kappa_low - 1 = " +
                     std::to_string(k.kappa_low - 1) + " steps a window has before its goal");
+  if (k.chunk > 1 && !k.policy_mlp)
+    Fail(where, "key 'chunk': action chunks need the MLP policy (policy_mlp 1)");
+  if (k.chunk_exec > k.chunk)
+    Fail(where, "key 'chunk_exec': " + std::to_string(k.chunk_exec) + " is more than the chunk of " +
+                    std::to_string(k.chunk) + " actions");
   if (c.method == Method::kLmp) {
     if (c.lmp.encoder_mlp && c.lmp.recog_frames < 2)
       Fail(where, "key 'recog_frames': the MLP encoder (encoder_mlp 1) needs at least 2 frames");

@@ -111,6 +111,19 @@ struct CommonConfig {
   double sample_noise = 1.0;
   // Inference: the recurrent state (and LMP's plan) is renewed every replan_every steps.
   int replan_every = 32;
+  // Action chunks (MLP policies): with chunk = k > 1 the policy predicts the actions of the next k
+  // steps at once (a mixture per dimension per step; the label of step t + i is the recorded
+  // action of that step, held at the goal's step for play windows and at the episode's end), and
+  // at inference draws a chunk every chunk_exec steps (0 = k) and executes its first chunk_exec
+  // actions open loop (the target clamp still uses the observed pose). A chunk commits the arm to
+  // a short stretch of motion instead of a new decision every 33 ms. 1 = one action per step.
+  int chunk = 1;
+  int chunk_exec = 0;
+  // joint_mixture = 1: the mixture is over the whole action (all 8 dimensions, and all of a
+  // chunk's steps) - one component drawn for every dimension, so a sample is one coherent mode
+  // (e.g. "descend" or "slide left") instead of each dimension choosing its own; 0 = one mixture
+  // per dimension (the paper's).
+  int joint_mixture = 0;
   // Bookkeeping.
   int log_every = 50;      // metrics row every N steps
   int val_every = 250;     // validation loss every N steps (0 = never)

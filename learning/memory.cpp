@@ -37,7 +37,7 @@ MemoryEstimate EstimateTraining(const AnyConfig& config, ObsKind obs, int img_h,
   if (c.goal_delta && !rgb) pin += gd;
   if (config.method == Method::kLmp) pin += config.lmp.z_dim;
   if (config.method == Method::kMtbc) pin += kNumTasks;
-  const int64_t H = c.policy_hidden, L = c.policy_layers, out = kActionDim * 3 * c.mixtures;
+  const int64_t H = c.policy_hidden, L = c.policy_layers, out = c.chunk * kActionDim * 3 * c.mixtures;
 
   MemoryEstimate m;
   int64_t n = 0;
@@ -75,7 +75,7 @@ MemoryEstimate EstimateTraining(const AnyConfig& config, ObsKind obs, int img_h,
   // torch's temporaries about as much again: 3 x 4 bytes per value of the forward pass.
   const int64_t B = c.batch;
   const int64_t T = c.policy_frames > 0 ? c.policy_frames : kappa - 1;
-  const int64_t policy_width = pin + H * L * (c.policy_mlp ? 2 : 4) + out * 4 + kActionDim * c.mixtures * 12;
+  const int64_t policy_width = pin + H * L * (c.policy_mlp ? 2 : 4) + out * 4 + c.chunk * kActionDim * c.mixtures * 12;
   double values = static_cast<double>(B) * T * policy_width;
   values += static_cast<double>(B) * recog_rows * recog_width;
   if (rgb && img_h > 0 && img_w > 0) {

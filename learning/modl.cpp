@@ -12,7 +12,7 @@ torch::Tensor QuantizeToBins(const torch::Tensor& x, int bins) {
   return torch::round((x.clamp(-1.0, 1.0) + 1.0) / step) * step - 1.0;
 }
 
-torch::Tensor ModlLogProb(const Modl& m, const torch::Tensor& x_in, int bins, double log_scale_min) {
+torch::Tensor ModlComponentLogProb(const Modl& m, const torch::Tensor& x_in, int bins, double log_scale_min) {
   const torch::Tensor x = QuantizeToBins(x_in, bins).unsqueeze(-1);  // [..., D, 1]
   const double half = 1.0 / (bins - 1);
   const torch::Tensor log_s = m.log_scales.clamp_min(log_scale_min);
@@ -34,7 +34,16 @@ torch::Tensor ModlLogProb(const Modl& m, const torch::Tensor& x_in, int bins, do
   const double lo_edge = -1.0 + 0.5 * half, hi_edge = 1.0 - 0.5 * half;
   const torch::Tensor log_p =
       torch::where(x < lo_edge, log_cdf_plus, torch::where(x > hi_edge, log_one_minus, interior));
-  return torch::logsumexp(log_p + torch::log_softmax(m.logits, -1), -1);
+  return log_p;
+}
+
+torch::Tensor ModlLogProb(const Modl& m, const torch::Tensor& x, int bins, double log_scale_min) {
+  return torch::logsumexp(ModlComponentLogProb(m, x, bins, log_scale_min) + torch::log_softmax(m.logits, -1), -1);
+}
+
+torch::Tensor ModlJointLogProb(const Modl& m, const torch::Tensor& x, int bins, double log_scale_min) {
+  const torch::Tensor lp = ModlComponentLogProb(m, x, bins, log_scale_min).sum(-2);  // [..., K]
+  return torch::logsumexp(lp + torch::log_softmax(m.logits.select(-2, 0), -1), -1);
 }
 
 torch::Tensor ModlBinProbs(const Modl& m, int bins, double log_scale_min) {
@@ -48,7 +57,8 @@ torch::Tensor ModlBinProbs(const Modl& m, int bins, double log_scale_min) {
   return torch::exp(ModlLogProb(b, xs, bins, log_scale_min));
 }
 
-void ModlSample(const Modl& m, int bins, double log_scale_min, Rng& rng, bool mode, double* out, double noise_scale) {
+void ModlSample(const Modl& m, int bins, double log_scale_min, Rng& rng, bool mode, double* out, double noise_scale,
+                bool joint) {
   const int64_t D = m.means.size(0), K = m.means.size(1);
   const torch::Tensor lg = m.logits.to(torch::kFloat64).contiguous();
   const torch::Tensor mu = m.means.to(torch::kFloat64).contiguous();
@@ -57,17 +67,20 @@ void ModlSample(const Modl& m, int bins, double log_scale_min, Rng& rng, bool mo
   const double* M = mu.data_ptr<double>();
   const double* S = ls.data_ptr<double>();
   const double step = 2.0 / (bins - 1);
+  int64_t shared = -1;  // joint: the one component of every dimension
   for (int64_t d = 0; d < D; ++d) {
     int64_t best = 0;
     double best_v = -INFINITY;
-    for (int64_t k = 0; k < K; ++k) {
-      double v = L[d * K + k];
+    for (int64_t k = 0; k < K && shared < 0; ++k) {
+      double v = L[(joint ? 0 : d) * K + k];
       if (!mode) {
         const double u = std::clamp(rng.Uniform(), 1e-12, 1.0 - 1e-12);
         v += -std::log(-std::log(u));  // Gumbel
       }
       if (v > best_v) best_v = v, best = k;
     }
+    if (shared >= 0) best = shared;
+    else if (joint) shared = best;
     double x = M[d * K + best];
     if (!mode) {
       const double u = rng.Uniform(1e-5, 1.0 - 1e-5);

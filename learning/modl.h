@@ -23,6 +23,11 @@ struct Modl {
 torch::Tensor QuantizeToBins(const torch::Tensor& x, int bins);
 // log P(x) per dimension, [..., D]; x [..., D] is quantized first.
 torch::Tensor ModlLogProb(const Modl& m, const torch::Tensor& x, int bins, double log_scale_min);
+// Each component's log P(x_d | k), [..., D, K] (before mixing).
+torch::Tensor ModlComponentLogProb(const Modl& m, const torch::Tensor& x, int bins, double log_scale_min);
+// A joint mixture over all D dimensions: one component k ~ softmax(logits[..., 0, :]) for every
+// dimension, each dimension a discretized logistic of that component: log P(x), [...].
+torch::Tensor ModlJointLogProb(const Modl& m, const torch::Tensor& x, int bins, double log_scale_min);
 // Probabilities of every bin, [..., D, bins].
 torch::Tensor ModlBinProbs(const Modl& m, int bins, double log_scale_min);
 // One sample per dimension for a single input (m.* are [D, K], contiguous float): the component by
@@ -30,8 +35,10 @@ torch::Tensor ModlBinProbs(const Modl& m, int bins, double log_scale_min);
 // `mode` = true takes the mean of the most probable component instead (no randomness).
 // `noise_scale` multiplies the logistic noise added to the drawn component's mean (1 = a sample of
 // the distribution, 0 = the drawn component's mean); it does not change which component is drawn.
+// `joint` = true samples ModlJointLogProb's distribution: the component is drawn once (from dimension
+// 0's logits, one Gumbel draw per component) and used for every dimension.
 void ModlSample(const Modl& m, int bins, double log_scale_min, Rng& rng, bool mode, double* out,
-                double noise_scale = 1.0);
+                double noise_scale = 1.0, bool joint = false);
 
 // KL(N(mu_q, exp(logvar_q)) || N(mu_p, exp(logvar_p))) summed over the last dimension.
 torch::Tensor GaussianKl(const torch::Tensor& mu_q, const torch::Tensor& logvar_q, const torch::Tensor& mu_p,

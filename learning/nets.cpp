@@ -82,7 +82,7 @@ NetImpl::NetImpl(const NetSpec& spec) : spec_(spec) {
         "policy_rnn",
         torch::nn::GRU(torch::nn::GRUOptions(spec.policy_in(), c.policy_hidden).num_layers(c.policy_layers).batch_first(true)));
   }
-  policy_out = register_module("policy_out", torch::nn::Linear(c.policy_hidden, kActionDim * 3 * c.mixtures));
+  policy_out = register_module("policy_out", torch::nn::Linear(c.policy_hidden, c.chunk * kActionDim * 3 * c.mixtures));
   const int F = FeatureDim(c);
   if (static_cast<int>(spec.norm.mean.size()) != F || static_cast<int>(spec.norm.std.size()) != F)
     Fail("model", "normaliser has " + std::to_string(spec.norm.mean.size()) + " values, the features " + std::to_string(F));
@@ -204,10 +204,13 @@ Modl NetImpl::Policy(const torch::Tensor& input, const torch::Tensor& h, torch::
   const int K = spec_.config.common().mixtures;
   torch::Tensor o = policy_out(hidden);
   std::vector<int64_t> shape(o.sizes().begin(), o.sizes().end() - 1);
-  shape.push_back(kActionDim);
+  shape.push_back(spec_.config.common().chunk * kActionDim);  // step-major: step i's dims at 8i..8i+7
   shape.push_back(3 * K);
   o = o.view(shape);
   const auto p = o.chunk(3, -1);
+  // A joint mixture has one set of weights (dimension 0's) for every dimension: each dimension's
+  // marginal is then the mixture with those weights (ModlBinProbs, ModlLogProb stay marginals).
+  if (spec_.config.common().joint_mixture) return Modl{p[0].narrow(-2, 0, 1).expand_as(p[0]), p[1], p[2]};
   return Modl{p[0], p[1], p[2]};
 }
 
@@ -228,7 +231,9 @@ Losses NetImpl::Loss(const Batch& b, const torch::Tensor& eps) {
   }
   if (spec_.method() == Method::kMtbc) task = b.task;
   const Modl m = Policy(PolicyInput(steps, goal, z, task), torch::Tensor(), nullptr);
-  L.nll = -ModlLogProb(m, b.actions, c.bins, c.log_scale_min).sum(-1).mean();
+  // Summed over the action dimensions, averaged over a chunk's steps (chunk = 1: one step).
+  L.nll = c.joint_mixture ? -ModlJointLogProb(m, b.actions, c.bins, c.log_scale_min).mean() / c.chunk
+                          : -ModlLogProb(m, b.actions, c.bins, c.log_scale_min).sum(-1).mean() / c.chunk;
   L.total = spec_.method() == Method::kLmp ? L.nll + spec_.config.lmp.beta * L.kl : L.nll;
   return L;
 }
@@ -331,20 +336,28 @@ Batch MakeBatch(const std::vector<EpisodeData>& eps, const std::vector<Window>& 
                 const NetSpec& spec) {
   const CommonConfig& c = spec.config.common();
   const int64_t B = static_cast<int64_t>(ws.size()), P = static_cast<int64_t>(po.front().size());
+  const int64_t K = c.chunk;
+  const bool play = UsesPlay(spec.method());
   Batch b;
   b.states = Gather(eps, ws, po, c, &b.images);
-  torch::Tensor raw = torch::empty({B, P, kStateDim}), acts = torch::empty({B, P, kActionDim});
+  torch::Tensor raw = torch::empty({B, P, 1, kStateDim}), acts = torch::empty({B, P, K, kActionDim});
   std::vector<int64_t> tasks(B);
   for (int64_t i = 0; i < B; ++i) {
     const EpisodeData& e = eps[ws[i].episode];
+    // A chunk's labels stop at the last step before the goal (play) or the episode's last step.
+    const int64_t last = play ? ws[i].start + ws[i].length - 2 : e.n - 1;
     for (int64_t j = 0; j < P; ++j) {
       const int64_t t = ws[i].start + po[i][j];
       std::memcpy(raw.data_ptr<float>() + (i * P + j) * kStateDim, &e.state[t * kStateDim], sizeof(float) * kStateDim);
-      std::memcpy(acts.data_ptr<float>() + (i * P + j) * kActionDim, &e.actions[t * kActionDim], sizeof(float) * kActionDim);
+      for (int64_t k = 0; k < K; ++k) {
+        const int64_t u = std::max(t, std::min(t + k, last));
+        std::memcpy(acts.data_ptr<float>() + ((i * P + j) * K + k) * kActionDim, &e.actions[u * kActionDim],
+                    sizeof(float) * kActionDim);
+      }
     }
     tasks[i] = e.task;
   }
-  b.actions = NormalizeActions(acts, raw, c, spec.range);
+  b.actions = NormalizeActions(acts, raw, c, spec.range).reshape({B, P, K * kActionDim});
   if (UsesPlay(spec.method())) {
     std::vector<std::vector<int>> first(B, std::vector<int>{0}), last(B);
     for (int64_t i = 0; i < B; ++i) last[i] = {ws[i].length - 1};

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <vector>
 
 #include "core/error.h"
 #include "learning/model_io.h"
@@ -46,6 +47,8 @@ class NetPolicy : public rollout::Policy {
     goal_emb_ = torch::Tensor();
     h_ = torch::Tensor();
     t_ = 0;
+    queue_.clear();
+    next_ = 0;
     const Method m = nets_.begin()->second->spec().method();
     if (m == Method::kBc) {
       auto it = nets_.find(goal.task);
@@ -63,6 +66,10 @@ class NetPolicy : public rollout::Policy {
       goal_emb_ = net_->Goal(ObsFeatures(net_, goal.obs).select(1, 0));
     }
     replan_ = opt_.replan_every > 0 ? opt_.replan_every : net_->spec().config.common().replan_every;
+    if (opt_.chunk_exec > net_->spec().config.common().chunk)
+      Fail("policy " + std::string(MethodName(m)), "chunk_exec " + std::to_string(opt_.chunk_exec) +
+                                                       " is more than the model's chunk of " +
+                                                       std::to_string(net_->spec().config.common().chunk) + " actions");
   }
 
   robot::Action Act(const rollout::Observation& obs) override {
@@ -72,6 +79,7 @@ class NetPolicy : public rollout::Policy {
     const torch::Tensor f = ObsFeatures(net_, obs);
     if (t_ % replan_ == 0) {
       h_ = torch::Tensor();
+      queue_.clear();
       if (spec.method() == Method::kLmp) {
         torch::Tensor mu, lv;
         net_->Propose(f.select(1, 0), goal_emb_, &mu, &lv);
@@ -85,20 +93,39 @@ class NetPolicy : public rollout::Policy {
         }
       }
     }
-    ++t_;
-    const torch::Tensor in = net_->PolicyInput(f, goal_emb_, spec.method() == Method::kLmp ? z_ : torch::Tensor(), task_);
-    torch::Tensor h;
-    Modl m = net_->Policy(in, h_, &h);
-    h_ = h;
-    Modl one{m.logits.reshape({kActionDim, -1}), m.means.reshape({kActionDim, -1}), m.log_scales.reshape({kActionDim, -1})};
-    double x[kActionDim];
-    ModlSample(one, c.bins, c.log_scale_min, rng_, opt_.action_mode, x,
-               opt_.sample_noise >= 0 ? opt_.sample_noise : c.sample_noise);
-    robot::Action a;
+    const int64_t K = c.chunk, exec = opt_.chunk_exec > 0 ? opt_.chunk_exec : c.chunk_exec > 0 ? c.chunk_exec : c.chunk;
     const auto sv = rollout::StateVector(obs);
-    float st[kStateDim];
-    for (int k = 0; k < kStateDim; ++k) st[k] = static_cast<float>(sv[k]);
-    DenormalizeAction(x, st, c, spec.range, a.data());
+    if (next_ >= queue_.size()) {
+      // A new chunk: K steps' mixtures from this observation; the first `exec` are drawn (in step
+      // order, each step's 8 dimensions as one sample) and executed one per call.
+      const torch::Tensor in = net_->PolicyInput(f, goal_emb_, spec.method() == Method::kLmp ? z_ : torch::Tensor(), task_);
+      torch::Tensor h;
+      Modl m = net_->Policy(in, h_, &h);
+      h_ = h;
+      const torch::Tensor lg = m.logits.reshape({K, kActionDim, -1}), mu = m.means.reshape({K, kActionDim, -1}),
+                          ls = m.log_scales.reshape({K, kActionDim, -1});
+      float st[kStateDim];
+      for (int k = 0; k < kStateDim; ++k) st[k] = static_cast<float>(sv[k]);
+      queue_.assign(static_cast<size_t>(exec), robot::Action{});
+      next_ = 0;
+      const double noise = opt_.sample_noise >= 0 ? opt_.sample_noise : c.sample_noise;
+      std::vector<double> x(static_cast<size_t>(K * kActionDim));
+      if (c.joint_mixture) {
+        // One component for the whole chunk.
+        Modl all{m.logits.reshape({K * kActionDim, -1}).contiguous(), m.means.reshape({K * kActionDim, -1}).contiguous(),
+                 m.log_scales.reshape({K * kActionDim, -1}).contiguous()};
+        ModlSample(all, c.bins, c.log_scale_min, rng_, opt_.action_mode, x.data(), noise, true);
+      } else {
+        for (int64_t i = 0; i < exec; ++i) {
+          Modl one{lg[i].contiguous(), mu[i].contiguous(), ls[i].contiguous()};
+          ModlSample(one, c.bins, c.log_scale_min, rng_, opt_.action_mode, x.data() + i * kActionDim, noise);
+        }
+      }
+      for (int64_t i = 0; i < exec; ++i)
+        DenormalizeAction(x.data() + i * kActionDim, st, c, spec.range, queue_[static_cast<size_t>(i)].data());
+    }
+    robot::Action a = queue_[next_++];
+    ++t_;
     if (c.max_target_m > 0) {
       const double d[3] = {a[0] - sv[0], a[1] - sv[1], a[2] - sv[2]};
       const double n = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
@@ -117,6 +144,8 @@ class NetPolicy : public rollout::Policy {
   Rng rng_;
   rollout::Goal goal_;
   torch::Tensor task_, goal_emb_, h_, z_;
+  std::vector<robot::Action> queue_;  // the current chunk's drawn actions, executed from next_
+  size_t next_ = 0;
   int64_t t_ = 0;
   int replan_ = 32;
 };

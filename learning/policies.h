@@ -4,6 +4,8 @@
 //         from the proposal p(z | s_t, s_g) (or its mean with plan_mean).
 //   gcbc  the same without z.  bc: the model of goal.task (a bc run directory holds all 18).
 //   mtbc  the task id as input.
+// With action chunks (config chunk k > 1) a chunk of k steps is predicted every chunk_exec steps
+// (and at every replan) and its first chunk_exec actions are executed one per Act call.
 // Actions are drawn from the mixture of discretized logistics (or its mode with action_mode), then
 // mapped from the bin back to robot::Bounds(). All randomness comes from Reset's seed.
 // Torch's intra-op thread count is global: LoadPolicies sets it when `threads` > 0.
@@ -22,6 +24,7 @@ struct PolicyOptions {
   int replan_every = 0;      // 0 = the model's config (32 by default)
   int threads = 0;           // > 0: torch::set_num_threads
   double sample_noise = -1;  // >= 0: overrides the model's sample_noise (learning/config.h)
+  int chunk_exec = 0;        // > 0: overrides the model's chunk_exec (at most its chunk)
 };
 
 // `dir` is a run directory of pg-train (or a bc task's subdirectory). Throws a one-line pg::Error

@@ -224,3 +224,49 @@ TEST_CASE("Action frames: absolute and relative targets round-trip through the b
     }
   }
 }
+
+TEST_CASE("Joint MODL: one component for every dimension, in the log-likelihood and in sampling") {
+  Rng rng(5);
+  const int n = 6, D = 4, K = 3, bins = 256;
+  const Modl m = RandomModl(rng, n, D, K);
+  std::vector<double> xs(n * D);
+  for (auto& v : xs) v = rng.Uniform(-0.9, 0.9);
+  const torch::Tensor x = torch::from_blob(xs.data(), {n, D}, torch::kFloat64).clone();
+  const torch::Tensor lp = ModlJointLogProb(m, x, bins, -7.0).contiguous();
+  REQUIRE(lp.sizes() == torch::IntArrayRef({n}));
+  // log sum_k w_k prod_d p_d(x_d | k), with w from dimension 0's logits.
+  const torch::Tensor comp = ModlComponentLogProb(m, x, bins, -7.0).contiguous();  // [n, D, K]
+  const torch::Tensor L = m.logits.contiguous();
+  for (int i = 0; i < n; ++i) {
+    const double* lg = L.data_ptr<double>() + i * D * K;
+    double z = 0;
+    for (int k = 0; k < K; ++k) z += std::exp(lg[k]);
+    double p = 0;
+    for (int k = 0; k < K; ++k) {
+      double lk = std::log(std::exp(lg[k]) / z);
+      for (int d = 0; d < D; ++d) lk += comp.data_ptr<double>()[(i * D + d) * K + k];
+      p += std::exp(lk);
+    }
+    CHECK(lp.data_ptr<double>()[i] == Approx(std::log(p)).margin(1e-9));
+  }
+  // Sampling: components far apart and sharp (component k puts every dimension near -0.6 + 0.6k);
+  // a joint sample has all dimensions from one component, an independent one mixes them.
+  const int D2 = 8;
+  std::vector<float> lg(D2 * K, 0.0f), mu(D2 * K), ls(D2 * K, -7.0f);
+  for (int d = 0; d < D2; ++d)
+    for (int k = 0; k < K; ++k) mu[d * K + k] = static_cast<float>(-0.6 + 0.6 * k);
+  const Modl s{torch::from_blob(lg.data(), {D2, K}).clone(), torch::from_blob(mu.data(), {D2, K}).clone(),
+               torch::from_blob(ls.data(), {D2, K}).clone()};
+  int mixed_joint = 0, mixed_indep = 0;
+  for (int r = 0; r < 200; ++r) {
+    double a[D2], b[D2];
+    ModlSample(s, bins, -7.0, rng, false, a, 1.0, true);
+    ModlSample(s, bins, -7.0, rng, false, b, 1.0, false);
+    for (int d = 1; d < D2; ++d) {
+      if (std::abs(a[d] - a[0]) > 0.3) ++mixed_joint;
+      if (std::abs(b[d] - b[0]) > 0.3) ++mixed_indep;
+    }
+  }
+  CHECK(mixed_joint == 0);
+  CHECK(mixed_indep > 500);  // about 2/3 of 1400
+}

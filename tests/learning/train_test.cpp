@@ -29,9 +29,12 @@ struct Run {
 };
 
 Run TrainTiny(const fs::path& root, const std::string& name, Method m, const std::string& data, int64_t steps,
-              uint64_t seed = 1, ObsKind obs = ObsKind::kState, std::vector<std::string> tasks = {}) {
+              uint64_t seed = 1, ObsKind obs = ObsKind::kState, std::vector<std::string> tasks = {},
+              const std::string& extra_keys = "") {
   const std::string cfg = (root / (name + ".json")).string();
-  test::WriteBytes(cfg, TinyConfig(m));
+  std::string text = TinyConfig(m);
+  if (!extra_keys.empty()) text = text.substr(0, text.size() - 1) + ", " + extra_keys + "}";
+  test::WriteBytes(cfg, text);
   TrainOptions o;
   o.method = m;
   o.obs = obs;
@@ -232,6 +235,50 @@ TEST_CASE("Trained models act as rollout::Policy objects: seeded, bounded, repla
   CHECK_THROWS_AS(LoadPolicies(lmp.dir)->Make()->Reset(rollout::Goal(), 1), Error);
 }
 
+TEST_CASE("Action chunks: k steps' labels are learned, a chunk is executed open loop for chunk_exec steps") {
+  Data& d = Shared();
+  const std::string keys = R"("chunk": 4, "chunk_exec": 3, "max_target_m": 0.0)";
+  for (Method m : {Method::kGcbc, Method::kBc}) {
+    std::vector<std::string> tasks;
+    if (m == Method::kBc) tasks = {TaskNames()[1]};
+    const Run r = TrainTiny(d.dir.path, std::string("chunk_") + MethodName(m), m, UsesPlay(m) ? d.play : d.expert, 600,
+                            1, ObsKind::kState, tasks, keys);
+    REQUIRE(r.metrics.size() >= 10);
+    INFO(MethodName(m) << ": NLL " << r.metrics.front().nll << " -> " << r.metrics.back().nll);
+    CHECK(r.metrics.back().nll < r.metrics.front().nll / 2.0);
+    // Two policies with the same seed see the same observation at steps 0 and 3, different ones
+    // at 1, 2, 4, 5: steps 1 and 2 execute the chunk drawn at step 0 (equal actions), step 3 draws
+    // the next chunk (equal again), step 4 and 5 execute it.
+    auto factory = LoadPolicies(r.dir);
+    auto p1 = factory->Make(), p2 = factory->Make();
+    rollout::Goal goal;
+    goal.has_obs = true;
+    goal.obs = TinyObs(0, 0.2);
+    goal.task = 1;
+    p1->Reset(goal, 7);
+    p2->Reset(goal, 7);
+    std::vector<robot::Action> a1, a2;
+    for (int t = 0; t < 9; ++t) {
+      const bool same = t % 3 == 0;
+      a1.push_back(p1->Act(TinyObs(t, 0.01)));
+      a2.push_back(p2->Act(TinyObs(t, same ? 0.01 : 0.3)));
+    }
+    CHECK(static_cast<bool>(a1 == a2));
+    // A chunk holds different actions (not one action repeated), and an observation change at a
+    // chunk boundary changes the next chunk.
+    CHECK(static_cast<bool>(a1[0] != a1[1]));
+    auto p3 = factory->Make();
+    p3->Reset(goal, 7);
+    for (int t = 0; t < 3; ++t) p3->Act(TinyObs(t, 0.01));
+    CHECK(static_cast<bool>(p3->Act(TinyObs(3, 0.3)) != a1[3]));
+  }
+  // chunk_exec above chunk, or chunks on a recurrent policy: refused naming the key.
+  CHECK_THROWS_WITH(ParseConfig(Method::kGcbc, R"({"chunk": 2, "chunk_exec": 3})", "c.json"),
+                    "c.json: key 'chunk_exec': 3 is more than the chunk of 2 actions");
+  CHECK_THROWS_WITH(ParseConfig(Method::kGcbc, R"({"chunk": 2, "policy_mlp": 0, "policy_frames": 0})", "c.json"),
+                    "c.json: key 'chunk': action chunks need the MLP policy (policy_mlp 1)");
+}
+
 TEST_CASE("Python (Debian python3-torch) computes the same action distribution as C++") {
   Data& d = Shared();
   const Run r = TrainTiny(d.dir.path, "py_lmp", Method::kLmp, d.play, 20);
@@ -332,6 +379,7 @@ TEST_CASE("Memory estimate: the parameter count is the network's, the default co
         spec.config = variant == 1 ? PaperConfig(m) : DefaultConfig(m);
         if (variant == 1 || variant == 3) spec.config.common().goal_proprio = 0;
         if (variant >= 2) spec.config.common().goal_delta = 1;
+        if (variant == 3) spec.config.common().chunk = 5;
         spec.obs = obs;
         spec.img_h = spec.img_w = obs == ObsKind::kRgb ? 64 : 0;
         const int F = FeatureDim(spec.config.common());
