@@ -216,11 +216,19 @@ int Continuous(const std::string& kind, const Common& c, double minutes, double 
   const int64_t slot_steps = std::max<int64_t>(1, static_cast<int64_t>(std::llround(slot_minutes * 60 * model->control_hz)));
   const int64_t min_steps = static_cast<int64_t>(std::llround(min_segment_minutes * 60 * model->control_hz));
   const int64_t slots = (total_steps + slot_steps - 1) / slot_steps;
-  std::vector<std::vector<dataset::Episode>> out(slots);
   std::atomic<int64_t> done{0};
   apps::Progress progress("pg-collect " + kind, total_steps);
   std::atomic<int64_t> behaviours{0}, retries{0}, lost{0};
-  rollout::OrderedParallel(slots, c.threads, slots,
+  // The file is written while the workers simulate: each slot's episodes are added on this
+  // thread as soon as the slots before it are in (input order, so the bytes do not depend on the
+  // thread count); at most 2 x threads finished slots wait in memory.
+  std::vector<std::pair<std::string, std::string>> extra = {{"minutes", std::to_string(minutes)},
+      {"slot_minutes", std::to_string(slot_minutes)}, {"min_segment_minutes", std::to_string(min_segment_minutes)}};
+  if (kind == "play") extra.push_back({"operator", OperatorJson(oper)});
+  dataset::DatasetWriter writer(c.out, rollout::MakeDatasetInfo(*model, kind, c.seed, ConfigJson(kind, c, extra)));
+  int64_t n = 0;
+  dataset::Masks masks;
+  rollout::OrderedParallel(slots, c.threads, 2 * static_cast<int64_t>(std::max(1, c.threads)),
       [&] {
         Worker w;
         w.env = std::make_unique<rollout::Env>(model, MakeCamera(c, model));
@@ -270,21 +278,15 @@ int Continuous(const std::string& kind, const Common& c, double minutes, double 
         }
         return episodes;
       },
-      [&](int64_t k, std::vector<dataset::Episode>&& eps) { out[k] = std::move(eps); });
+      [&](int64_t, std::vector<dataset::Episode>&& eps) {
+        for (auto& e : eps) {
+          e.name = "demo_" + std::to_string(n++);
+          masks["train"].push_back(e.name);
+          writer.Add(e);
+          e = dataset::Episode();
+        }
+      });
   progress.Finish();
-  std::vector<std::pair<std::string, std::string>> extra = {{"minutes", std::to_string(minutes)},
-      {"slot_minutes", std::to_string(slot_minutes)}, {"min_segment_minutes", std::to_string(min_segment_minutes)}};
-  if (kind == "play") extra.push_back({"operator", OperatorJson(oper)});
-  dataset::DatasetWriter writer(c.out, rollout::MakeDatasetInfo(*model, kind, c.seed, ConfigJson(kind, c, extra)));
-  int64_t n = 0;
-  dataset::Masks masks;
-  for (auto& slot : out)
-    for (auto& e : slot) {
-      e.name = "demo_" + std::to_string(n++);
-      masks["train"].push_back(e.name);
-      writer.Add(e);
-      e = dataset::Episode();
-    }
   writer.Finish(masks);
   std::printf("wrote %s: %lld episodes, %lld samples (%.1f minutes)", c.out.c_str(), static_cast<long long>(n),
               static_cast<long long>(writer.total()), writer.total() / model->control_hz / 60);
@@ -329,7 +331,7 @@ int CollectMain(int argc, char** argv) {
   expert->add_option("--tasks", only, "Comma-separated task names (default: all 18)");
   expert->add_option("--max-attempts-factor", max_factor, "Give up on a task after this many attempts per needed demo")
       ->capture_default_str()->check(apps::Int(1, 100));
-  double minutes = 10, slot_minutes = 2, min_segment = 2;
+  double minutes = 10, slot_minutes = 1, min_segment = 2;
   auto* play = app.add_subcommand("play", "Continuous, unsegmented play by the scripted operator");
   common(play);
   play->add_option("--minutes", minutes, "Collection time in minutes")->capture_default_str()->check(apps::Num(0.01, 10000));
