@@ -75,13 +75,12 @@ Arm::Arm(const scene::Model& model) {
   }
 }
 
-void Arm::Frames(const Eigen::VectorXd& q, std::vector<Eigen::Isometry3d>* joint_frames, Eigen::Isometry3d* tcp) const {
+void Arm::FramesInto(const double* q, Eigen::Isometry3d* joint_frames, Eigen::Isometry3d* tcp) const {
   Eigen::Isometry3d x = base_;
-  if (joint_frames) joint_frames->resize(q.size());
   for (const Step& s : path_) {
     x = x * s.origin;
     if (s.joint >= 0) {
-      if (joint_frames) (*joint_frames)[s.joint] = x;
+      if (joint_frames) joint_frames[s.joint] = x;
       x = x * Eigen::AngleAxisd(q[s.joint], s.axis);
     }
   }
@@ -91,10 +90,33 @@ void Arm::Frames(const Eigen::VectorXd& q, std::vector<Eigen::Isometry3d>* joint
   }
 }
 
+void Arm::Frames(const Eigen::VectorXd& q, std::vector<Eigen::Isometry3d>* joint_frames, Eigen::Isometry3d* tcp) const {
+  if (joint_frames) joint_frames->resize(q.size());
+  FramesInto(q.data(), joint_frames ? joint_frames->data() : nullptr, tcp);
+}
+
 Eigen::Isometry3d Arm::Tcp(const Eigen::VectorXd& q) const {
   Eigen::Isometry3d t;
   Frames(q, nullptr, &t);
   return t;
+}
+
+namespace {
+// Up to kMaxDofs joints without a heap allocation (the IK runs every control step).
+constexpr int kMaxDofs = 16;
+using Jac = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxDofs>;
+using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxDofs, 1>;
+}  // namespace
+
+void Arm::JacobianFrom(const Eigen::Isometry3d* frames, const Eigen::Isometry3d& tcp, double* out) const {
+  // out: 6 x dofs(), column-major.
+  for (const Step& s : path_) {
+    if (s.joint < 0) continue;
+    const Eigen::Vector3d a = frames[s.joint].linear() * s.axis;
+    const Eigen::Vector3d v = a.cross(tcp.translation() - frames[s.joint].translation());
+    double* c = out + 6 * s.joint;
+    for (int k = 0; k < 3; ++k) c[k] = v[k], c[3 + k] = a[k];
+  }
 }
 
 Eigen::MatrixXd Arm::Jacobian(const Eigen::VectorXd& q) const {
@@ -102,26 +124,22 @@ Eigen::MatrixXd Arm::Jacobian(const Eigen::VectorXd& q) const {
   Eigen::Isometry3d tcp;
   Frames(q, &frames, &tcp);
   Eigen::MatrixXd j(6, q.size());
-  int col = 0;
-  for (const Step& s : path_) {
-    if (s.joint < 0) continue;
-    const Eigen::Vector3d a = frames[s.joint].linear() * s.axis;
-    j.block<3, 1>(0, s.joint) = a.cross(tcp.translation() - frames[s.joint].translation());
-    j.block<3, 1>(3, s.joint) = a;
-    ++col;
-  }
+  JacobianFrom(frames.data(), tcp, j.data());
   return j;
 }
 
 IkResult Arm::Solve(const Eigen::Isometry3d& target, const Eigen::VectorXd& seed, const IkOptions& o) const {
   const int n = dofs();
+  if (n > kMaxDofs) Fail("inverse kinematics", "at most " + std::to_string(kMaxDofs) + " arm joints");
   IkResult best;
-  Eigen::VectorXd q = seed.cwiseMax(lower_).cwiseMin(upper_);
+  Vec q = seed.cwiseMax(lower_).cwiseMin(upper_);
+  const Vec home = home_, lower = lower_, upper = upper_;
   double best_cost = INFINITY;
+  std::vector<Eigen::Isometry3d> frames(static_cast<size_t>(n));
+  Jac jac(6, n);
   for (int it = 0; it <= o.max_iterations; ++it) {
-    std::vector<Eigen::Isometry3d> frames;
     Eigen::Isometry3d tcp;
-    Frames(q, &frames, &tcp);
+    FramesInto(q.data(), frames.data(), &tcp);
     const Eigen::Vector3d ep = target.translation() - tcp.translation();
     const Eigen::AngleAxisd aa(target.linear() * tcp.linear().transpose());
     Eigen::Vector3d ew = aa.axis() * aa.angle();
@@ -140,21 +158,24 @@ IkResult Arm::Solve(const Eigen::Isometry3d& target, const Eigen::VectorXd& seed
     }
     if (it == o.max_iterations) break;
     if (!q.allFinite()) break;
-    Eigen::MatrixXd jac = Jacobian(q);
+    JacobianFrom(frames.data(), tcp, jac.data());
     jac.bottomRows(3) *= o.rotation_weight;
     Eigen::Matrix<double, 6, 1> e;
     e << ep, o.rotation_weight * ew;
     // Limit the task-space step so that linearisation stays valid.
     const double en = e.norm();
     if (en > 0.1) e *= 0.1 / en;
-    const Eigen::MatrixXd jjt = jac * jac.transpose() + o.damping * o.damping * Eigen::MatrixXd::Identity(6, 6);
-    const Eigen::LDLT<Eigen::MatrixXd> ldlt(jjt);
-    Eigen::VectorXd dq = jac.transpose() * ldlt.solve(e);
-    // Null-space pull towards the home posture.
-    const Eigen::MatrixXd jpinv = jac.transpose() * ldlt.solve(Eigen::MatrixXd::Identity(6, 6));
-    const Eigen::MatrixXd nproj = Eigen::MatrixXd::Identity(n, n) - jpinv * jac;
-    dq += nproj * (o.nullspace_gain * (home_ - q));
-    q = (q + dq).cwiseMax(lower_).cwiseMin(upper_);
+    // Damped least squares: dq = J^T (J J^T + lambda^2 I)^-1 e.
+    const Eigen::Matrix<double, 6, 6> jjt =
+        jac * jac.transpose() + o.damping * o.damping * Eigen::Matrix<double, 6, 6>::Identity();
+    const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> ldlt(jjt);
+    Vec dq = jac.transpose() * ldlt.solve(e);
+    // Null-space pull towards the home posture: (I - J^T (J J^T + lambda^2 I)^-1 J) v, as vector
+    // products (no n x n projector).
+    const Vec v = o.nullspace_gain * (home - q);
+    const Eigen::Matrix<double, 6, 1> jv = jac * v;
+    dq += v - jac.transpose() * ldlt.solve(jv);
+    q = (q + dq).cwiseMax(lower).cwiseMin(upper);
   }
   // No finite pose at all (a non-finite target, or kinematics that overflow): an error, never an
   // empty solution for the caller to index.

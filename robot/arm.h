@@ -61,6 +61,10 @@ class Arm {
 
  private:
   void Frames(const Eigen::VectorXd& q, std::vector<Eigen::Isometry3d>* joint_frames, Eigen::Isometry3d* tcp) const;
+  // The same into caller-owned storage (dofs() frames, may be null); no allocation.
+  void FramesInto(const double* q, Eigen::Isometry3d* joint_frames, Eigen::Isometry3d* tcp) const;
+  // The Jacobian from frames already computed: 6 x dofs() values, column-major.
+  void JacobianFrom(const Eigen::Isometry3d* frames, const Eigen::Isometry3d& tcp, double* out) const;
 
   struct Step {  // one link on the root-to-ee path
     Eigen::Isometry3d origin;

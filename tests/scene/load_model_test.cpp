@@ -95,7 +95,7 @@ TEST_CASE("a mesh path escaping the models root is refused", "[scene][bad-input]
 
 TEST_CASE("scene file errors name the line", "[scene][bad-input]") {
   ModelCopy c;
-  c.Edit("playground.scene", "solver_iterations 20", "solver_iterations thirty");
+  c.Edit("playground.scene", "solver_iterations 12", "solver_iterations thirty");
   const std::string e = LoadError(c.scene());
   INFO(e);
   CHECK(std::regex_search(e, std::regex("playground\\.scene:[0-9]+: expected a number for solver_iterations")));
