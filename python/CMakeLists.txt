@@ -45,7 +45,16 @@ install(FILES ${PG_PY_SOURCES} DESTINATION ${PG_PYTHON_INSTALL_DIR}/playground)
 
 if(PG_BUILD_TESTS)
   enable_testing()  # (the top level enables it after the layers; this directory comes before)
-  # Python tests: Debian's interpreter, the build tree's package, plain unittest (no pytest needed).
+  # Python tests: Debian's interpreter, the build tree's package; run by pytest (Debian's
+  # python3-pytest, installed by scripts/setup.sh) when it is there, else by plain unittest (the
+  # tests are unittest cases, which pytest collects).
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import pytest" RESULT_VARIABLE PG_NO_PYTEST OUTPUT_QUIET ERROR_QUIET)
+  if(PG_NO_PYTEST)
+    set(PG_PY_RUNNER ${Python3_EXECUTABLE})
+    message(STATUS "python3-pytest not found: the Python tests run under unittest")
+  else()
+    set(PG_PY_RUNNER ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider)
+  endif()
   add_executable(pg_policy_actions tests/policy_actions.cpp)
   target_link_libraries(pg_policy_actions PRIVATE pg_learning pg_dataset)
   add_dependencies(pg_policy_actions _core pg-train pg-collect pg-eval)  # what the tests run
@@ -55,7 +64,7 @@ if(PG_BUILD_TESTS)
     "PG_POLICY_ACTIONS_EXE=$<TARGET_FILE:pg_policy_actions>")
   foreach(t env rollout dataset policy eval render example)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${t}.py)
-      add_test(NAME python_${t} COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${t}.py)
+      add_test(NAME python_${t} COMMAND ${PG_PY_RUNNER} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${t}.py)
       set_tests_properties(python_${t} PROPERTIES ENVIRONMENT "${PG_PY_ENV}" TIMEOUT 300)
     endif()
   endforeach()

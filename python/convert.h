@@ -93,6 +93,19 @@ inline rollout::Observation ObservationFrom(const py::handle& x, const char* wha
   return o;
 }
 
+// An H x W x 3 uint8 image (C-contiguous numpy array or anything convertible) into o.rgb
+// (ValueError naming `what` for another shape or dtype).
+inline void ImageInto(const py::handle& x, const char* what, rollout::Observation* o) {
+  py::array a = py::array::ensure(x);
+  if (!a || a.ndim() != 3 || a.shape(2) != 3 || a.shape(0) < 1 || a.shape(1) < 1)
+    throw py::value_error(std::string(what) + " must be an H x W x 3 array");
+  if (!a.dtype().is(py::dtype::of<uint8_t>())) throw py::value_error(std::string(what) + " must have dtype uint8");
+  const auto c = py::array_t<uint8_t, py::array::c_style | py::array::forcecast>::ensure(a);
+  o->rgb_height = static_cast<int>(c.shape(0));
+  o->rgb_width = static_cast<int>(c.shape(1));
+  o->rgb.assign(c.data(), c.data() + c.size());
+}
+
 // The PolicyFactory behind a playground.Policy (TypeError for anything else).
 std::shared_ptr<rollout::PolicyFactory> FactoryOf(const py::handle& policy);
 bool IsTrainedPolicy(const py::handle& policy);

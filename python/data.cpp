@@ -108,11 +108,15 @@ class PyPolicy {
   const std::string& dir() const { return dir_; }
   const std::shared_ptr<rollout::PolicyFactory>& factory() const { return factory_; }
   std::string name() const { return policy_->name(); }
-  void Reset(const py::object& goal, uint64_t seed, const py::object& task) {
+  void Reset(const py::object& goal, uint64_t seed, const py::object& task, const py::object& goal_image) {
     rollout::Goal g;
     if (!goal.is_none()) {
       g.obs = ObservationFrom(goal, "goal");
       g.has_obs = true;
+    }
+    if (!goal_image.is_none()) {
+      if (goal.is_none()) throw py::value_error("goal_image needs the goal state too");
+      ImageInto(goal_image, "goal_image", &g.obs);
     }
     if (!task.is_none()) {
       if (py::isinstance<py::str>(task)) {
@@ -131,9 +135,10 @@ class PyPolicy {
     policy_->Reset(g, seed);
     reset_ = true;
   }
-  py::array_t<double> Act(const py::handle& obs) {
+  py::array_t<double> Act(const py::handle& obs, const py::object& image) {
     if (!reset_) throw std::runtime_error("policy: call reset(goal, seed) before act(obs)");
-    const rollout::Observation o = ObservationFrom(obs, "obs");
+    rollout::Observation o = ObservationFrom(obs, "obs");
+    if (!image.is_none()) ImageInto(image, "image", &o);
     robot::Action a;
     {
       py::gil_scoped_release release;
@@ -198,9 +203,13 @@ void BindData(py::module_& m) {
       .def_property_readonly("name", &PyPolicy::name)
       .def_property_readonly("run_dir", &PyPolicy::dir)
       .def("reset", &PyPolicy::Reset, py::arg("goal") = py::none(), py::arg("seed") = 0, py::arg("task") = py::none(),
-           "Starts an episode: goal = the 22-d goal state (goal-conditioned models), task = name or index (BC, "
-           "Multitask BC); everything random comes from seed.")
-      .def("act", &PyPolicy::Act, py::arg("obs"), "The action (8,) for a 22-d state.");
+           py::arg("goal_image") = py::none(),
+           "Starts an episode: goal = the 22-d goal state (goal-conditioned models), goal_image = its H x W x 3 "
+           "uint8 camera image (pixel models: pg-train --obs rgb), task = name or index (BC, Multitask BC); "
+           "everything random comes from seed.")
+      .def("act", &PyPolicy::Act, py::arg("obs"), py::arg("image") = py::none(),
+           "The action (8,) for a 22-d state (and, for pixel models, its H x W x 3 uint8 camera image, e.g. "
+           "env.render() or an rgb Env's observation).");
   m.def(
       "load_policy",
       [](const std::string& dir, bool plan_mean, bool action_mode, int replan_every, int threads, double sample_noise) {

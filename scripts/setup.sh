@@ -8,7 +8,7 @@ packages=(
   libbullet-dev libeigen3-dev liburdfdom-dev libconsole-bridge-dev libassimp-dev
   libhdf5-dev libosmesa6-dev libopencv-dev
   catch2 libcli11-dev libbenchmark-dev
-  python3 python3-h5py python3-numpy python3-dev pybind11-dev
+  python3 python3-h5py python3-numpy python3-dev pybind11-dev python3-pytest
   libtorch-dev nlohmann-json3-dev libopenblas0-openmp python3-torch ccache
 )
 missing=()

@@ -2,7 +2,9 @@
 // states (open loop), printing one action per line (%.17g, exact). Usage:
 //   pg_policy_actions RUN_DIR DATA.h5 EPISODE SEED [--task NAME] [--mode]
 // The goal is the episode's last state (22-d); --task gives the task instead (BC, Multitask BC).
+// An episode with images (obs/rgb) gives the policy each step's image too (pixel models).
 #include <cstdio>
+#include <cstddef>
 #include <cstring>
 #include <string>
 
@@ -30,6 +32,12 @@ int main(int argc, char** argv) {
       rollout::Observation o;
       for (int k = 0; k < robot::kObsDim; ++k) o.state[k] = e.obs_state[t * robot::kObsDim + k];
       for (int k = 0; k < robot::kLampCount; ++k) o.lights[k] = e.lights[t * robot::kLampCount + k];
+      if (e.has_rgb()) {
+        const size_t n = static_cast<size_t>(e.rgb_height) * e.rgb_width * 3;
+        o.rgb_height = e.rgb_height;
+        o.rgb_width = e.rgb_width;
+        o.rgb.assign(e.rgb.begin() + static_cast<std::ptrdiff_t>(t * n), e.rgb.begin() + static_cast<std::ptrdiff_t>((t + 1) * n));
+      }
       return o;
     };
     if (goal.task < 0) {

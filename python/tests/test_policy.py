@@ -13,6 +13,7 @@ import playground
 SOURCE = os.environ.get("PG_SOURCE_DIR", ".")
 TINY = os.path.join(SOURCE, "tests", "data", "tiny_play.h5")
 TRAIN = os.environ.get("PG_TRAIN_EXE", "pg-train")
+COLLECT = os.environ.get("PG_COLLECT_EXE", "pg-collect")
 ACTIONS = os.environ.get("PG_POLICY_ACTIONS_EXE", "pg_policy_actions")
 # tests/learning/tiny_data.h: TinyConfigJson.
 TINY_CONFIG = ('{"kappa_low": 8, "kappa_high": 16, "batch": 16, "policy_hidden": 32, "policy_layers": 1, '
@@ -33,14 +34,28 @@ def setUpModule():
         subprocess.run([TRAIN, "--method", method, "--data", TINY, "--steps", "30", "--seed", "1", "--threads", "1",
                         "--config", cfg, "--out", out], check=True, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
         RUNS[method] = out
+    # A pixel model: 6 seconds of play with 40 x 40 images, a few updates of GCBC on them.
+    global RGB
+    RGB = os.path.join(TMP.name, "rgb.h5")
+    subprocess.run([COLLECT, "play", "--minutes", "0.1", "--slot-minutes", "0.1", "--obs", "rgb", "--size", "40",
+                    "--seed", "2", "--threads", "1", "--out", RGB], check=True, stdout=subprocess.DEVNULL,
+                   stderr=subprocess.PIPE)
+    out = os.path.join(TMP.name, "gcbc_rgb")
+    subprocess.run([TRAIN, "--method", "gcbc", "--obs", "rgb", "--data", RGB, "--steps", "3", "--seed", "1",
+                    "--threads", "1", "--config", os.path.join(TMP.name, "gcbc.json"), "--out", out], check=True,
+                   stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    RUNS_RGB["gcbc"] = out
+
+
+RUNS_RGB = {}
 
 
 def tearDownModule():
     TMP.cleanup()
 
 
-def cpp_actions(run, episode, seed, mode=False):
-    args = [ACTIONS, run, TINY, episode, str(seed)] + (["--mode"] if mode else [])
+def cpp_actions(run, episode, seed, mode=False, data=None):
+    args = [ACTIONS, run, data or TINY, episode, str(seed)] + (["--mode"] if mode else [])
     out = subprocess.run(args, check=True, capture_output=True, text=True).stdout
     return np.array([[float(x) for x in line.split(",")] for line in out.splitlines()])
 
@@ -64,6 +79,28 @@ class PolicyTest(unittest.TestCase):
                 # The same seed again: the same actions (everything random comes from the seed).
                 self.assertEqual(self.python_actions(p, ep, seed).tobytes(), got.tobytes())
             self.assertEqual(p.name, method)
+
+    def test_pixel_policy_equals_the_cpp_policy(self):
+        run = RUNS_RGB["gcbc"]
+        with playground.Dataset(RGB) as ds:
+            ep = ds[ds.episodes[0]]
+        states = np.hstack([ep["obs"], ep["lights"].astype(np.float64)])
+        images = ep["rgb"]
+        self.assertEqual(images.shape[1:], (40, 40, 3))
+        p = playground.load_policy(run, threads=1)
+        p.reset(goal=states[-1], goal_image=images[-1], seed=3)
+        got = np.stack([p.act(s, image=im) for s, im in zip(states, images)])
+        want = cpp_actions(run, ep["name"], 3, data=RGB)
+        self.assertEqual(got.tobytes(), want.tobytes())
+        # Without an image, or with a wrong one: the C++ message / a ValueError, no crash.
+        with self.assertRaisesRegex(RuntimeError, "40x40 camera image"):
+            p.act(states[0])
+        with self.assertRaisesRegex(ValueError, "uint8"):
+            p.act(states[0], image=images[0].astype(np.float32))
+        with self.assertRaisesRegex(ValueError, "H x W x 3"):
+            p.act(states[0], image=images[0][:, :, :2])
+        with self.assertRaisesRegex(ValueError, "goal_image needs the goal state"):
+            p.reset(goal_image=images[-1])
 
     def test_closed_loop_in_an_env(self):
         p = playground.load_policy(RUNS["gcbc"], threads=1)
