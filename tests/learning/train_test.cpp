@@ -271,6 +271,20 @@ TEST_CASE("Action chunks: k steps' labels are learned, a chunk is executed open 
     p3->Reset(goal, 7);
     for (int t = 0; t < 3; ++t) p3->Act(TinyObs(t, 0.01));
     CHECK(static_cast<bool>(p3->Act(TinyObs(3, 0.3)) != a1[3]));
+    // PolicyOptions::chunk_exec (pg-eval --chunk-exec) overrides the model's: with 1 every step
+    // draws a new chunk from its own observation, so step 1 follows its observation; above the
+    // model's chunk it is refused.
+    PolicyOptions one;
+    one.chunk_exec = 1;
+    auto q1 = LoadPolicies(r.dir, one)->Make(), q2 = LoadPolicies(r.dir, one)->Make();
+    q1->Reset(goal, 7);
+    q2->Reset(goal, 7);
+    CHECK(static_cast<bool>(q1->Act(TinyObs(0, 0.01)) == q2->Act(TinyObs(0, 0.01))));
+    CHECK(static_cast<bool>(q1->Act(TinyObs(1, 0.01)) != q2->Act(TinyObs(1, 0.3))));
+    PolicyOptions too_many;
+    too_many.chunk_exec = 5;
+    CHECK_THROWS_WITH(LoadPolicies(r.dir, too_many)->Make()->Reset(goal, 1),
+                      Catch::Contains("chunk_exec 5 is more than the model's chunk of 4 actions"));
   }
   // chunk_exec above chunk, or chunks on a recurrent policy: refused naming the key.
   CHECK_THROWS_WITH(ParseConfig(Method::kGcbc, R"({"chunk": 2, "chunk_exec": 3})", "c.json"),
