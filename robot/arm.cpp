@@ -1,5 +1,6 @@
 #include "robot/arm.h"
 
+#include <array>
 #include <cmath>
 
 #include "core/error.h"
@@ -133,9 +134,8 @@ IkResult Arm::Solve(const Eigen::Isometry3d& target, const Eigen::VectorXd& seed
   if (n > kMaxDofs) Fail("inverse kinematics", "at most " + std::to_string(kMaxDofs) + " arm joints");
   IkResult best;
   Vec q = seed.cwiseMax(lower_).cwiseMin(upper_);
-  const Vec home = home_, lower = lower_, upper = upper_;
   double best_cost = INFINITY;
-  std::vector<Eigen::Isometry3d> frames(static_cast<size_t>(n));
+  std::array<Eigen::Isometry3d, kMaxDofs> frames;  // on the stack: no allocation per solve
   Jac jac(6, n);
   for (int it = 0; it <= o.max_iterations; ++it) {
     Eigen::Isometry3d tcp;
@@ -172,10 +172,10 @@ IkResult Arm::Solve(const Eigen::Isometry3d& target, const Eigen::VectorXd& seed
     Vec dq = jac.transpose() * ldlt.solve(e);
     // Null-space pull towards the home posture: (I - J^T (J J^T + lambda^2 I)^-1 J) v, as vector
     // products (no n x n projector).
-    const Vec v = o.nullspace_gain * (home - q);
+    const Vec v = o.nullspace_gain * (home_ - q);
     const Eigen::Matrix<double, 6, 1> jv = jac * v;
     dq += v - jac.transpose() * ldlt.solve(jv);
-    q = (q + dq).cwiseMax(lower).cwiseMin(upper);
+    q = (q + dq).cwiseMax(lower_).cwiseMin(upper_);
   }
   // No finite pose at all (a non-finite target, or kinematics that overflow): an error, never an
   // empty solution for the caller to index.
