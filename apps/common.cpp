@@ -78,42 +78,4 @@ int Main(const char* app, int (*body)(int, char**), int argc, char** argv) {
   }
 }
 
-Progress::Progress(std::string label, int64_t total, const char* unit)
-    : label_(std::move(label)), total_(total), unit_(unit), tty_(isatty(2)) {
-  start_ = last_ = std::chrono::steady_clock::now();
-}
-
-void Progress::Update(int64_t done, bool force) {
-  std::lock_guard<std::mutex> lock(mu_);
-  const auto now = std::chrono::steady_clock::now();
-  const double since = std::chrono::duration<double>(now - last_).count();
-  // On a terminal: redraw 5 times a second. Otherwise: a line every 5 s (short jobs stay quiet).
-  if (!force && since < (tty_ ? 0.2 : 5.0) && !(tty_ && done == total_)) return;
-  last_ = now;
-  const double el = std::chrono::duration<double>(now - start_).count();
-  const double rate = el > 0 ? done / el : 0;
-  const double eta = rate > 0 ? (total_ - done) / rate : 0;
-  const double frac = total_ > 0 ? double(done) / total_ : 1;
-  if (tty_) {
-    const int w = 30, fill = static_cast<int>(frac * w);
-    std::fprintf(stderr, "\r%s [%s%s] %3.0f%% %.0f %s/s ETA %.0fs ", label_.c_str(), std::string(fill, '#').c_str(),
-                 std::string(w - fill, '.').c_str(), 100 * frac, rate, unit_, eta);
-  } else {
-    printed_ = true;
-    std::fprintf(stderr, "%s: %lld/%lld %s (%.0f%%), %.0f %s/s, ETA %.0fs\n", label_.c_str(), (long long)done,
-                 (long long)total_, unit_, 100 * frac, rate, unit_, eta);
-  }
-  std::fflush(stderr);
-}
-
-void Progress::Finish() {
-  if (finished_) return;
-  finished_ = true;
-  if (tty_) std::fprintf(stderr, "\n");
-  else if (printed_) {
-    printed_ = false;
-    Update(total_, true);
-  }
-}
-
 }  // namespace pg::apps

@@ -1,8 +1,6 @@
 // Shared pieces of the command-line apps: action files, progress reporting, run metadata.
 #pragma once
 
-#include <chrono>
-#include <mutex>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -10,6 +8,7 @@
 #include "core/build_info.h"
 #include "core/files.h"
 #include "core/json.h"
+#include "core/progress.h"
 #include "robot/control.h"
 
 namespace pg::apps {
@@ -29,23 +28,6 @@ using pg::GitHash;          // core/build_info.h
 // Runs `body` and turns pg::Error (and other exceptions) into one line on stderr + exit code 2.
 int Main(const char* app, int (*body)(int, char**), int argc, char** argv);
 
-// Progress on stderr: a bar with rate and ETA on a terminal, a plain line every few seconds
-// otherwise. Update() may be called from several threads.
-class Progress {
- public:
-  Progress(std::string label, int64_t total, const char* unit = "steps");
-  void Update(int64_t done, bool force = false);
-  void Finish();
-
- private:
-  std::string label_;
-  int64_t total_;
-  const char* unit_;
-  bool tty_;
-  std::chrono::steady_clock::time_point start_, last_;
-  bool finished_ = false;
-  bool printed_ = false;
-  std::mutex mu_;
-};
+using pg::Progress;  // core/progress.h
 
 }  // namespace pg::apps

@@ -13,6 +13,7 @@ add_library(pg_core
   json_file.cpp
   dir_lock.cpp
   files.cpp
+  progress.cpp
   ${PG_GIT_CPP})
 add_dependencies(pg_core pg_git_hash)
 target_include_directories(pg_core PUBLIC ${PROJECT_SOURCE_DIR})

@@ -6,17 +6,6 @@
 #include "rollout/agents.h"
 
 namespace pg::eval {
-namespace {
-
-TrainedModelLoader& Loader() {
-  static TrainedModelLoader loader;
-  return loader;
-}
-
-}  // namespace
-
-void RegisterTrainedModelLoader(TrainedModelLoader loader) { Loader() = std::move(loader); }
-
 std::string MethodLabel(const std::string& method) {
   if (method == "lmp") return "Play-LMP";
   if (method == "gcbc") return "Play-GCBC";
@@ -27,7 +16,7 @@ std::string MethodLabel(const std::string& method) {
   return method;
 }
 
-LoadedModel LoadModel(const std::string& dir, int threads_per_policy) {
+LoadedModel LoadModel(const std::string& dir, const TrainedModelLoader& trained) {
   LoadedModel m;
   m.info.dir = dir;
   if (dir == "builtin:replay" || dir == "builtin:random") {
@@ -41,8 +30,23 @@ LoadedModel LoadModel(const std::string& dir, int threads_per_policy) {
   }
   if (dir.rfind("builtin:", 0) == 0) Fail(dir, "unknown built-in model (builtin:replay, builtin:random)");
   if (!std::filesystem::is_directory(dir)) Fail(dir, "not a model directory (pg-train --out DIR) or builtin:replay|random");
-  if (!Loader()) Fail(dir, "this program cannot load trained models");
-  return Loader()(dir, threads_per_policy);
+  if (!trained) Fail(dir, "this program cannot load trained models");
+  return trained(dir);
+}
+
+LoadedModel TrainedModel(const std::string& dir, const std::string& method, const std::string& input, int image_size,
+                         uint64_t train_seed, std::shared_ptr<rollout::PolicyFactory> factory) {
+  LoadedModel m;
+  m.info.dir = dir;
+  m.info.method = method;
+  m.info.input = input;
+  m.info.image_size = image_size;
+  m.info.train_seed = train_seed;
+  m.info.label = MethodLabel(method);
+  m.info.goal_conditioned = method == "lmp" || method == "gcbc";
+  m.info.labels = m.info.goal_conditioned ? "unlabeled" : "labeled";
+  m.factory = std::move(factory);
+  return m;
 }
 
 }  // namespace pg::eval

@@ -30,14 +30,19 @@ struct LoadedModel {
   std::shared_ptr<rollout::PolicyFactory> factory;  // null for builtin:replay (made per rollout)
 };
 
-// A model directory or builtin name. Throws pg::Error naming the directory and what is wrong
-// (missing config.json, unknown method, unreadable or corrupted weights).
-LoadedModel LoadModel(const std::string& dir, int threads_per_policy = 1);
+// Reads a trained model directory (pg-train --out). eval/ does not link learning/ (torch): a
+// program that does passes learning::LoadTrainedRun wrapped in TrainedModel (apps/pg_eval.cpp).
+using TrainedModelLoader = std::function<LoadedModel(const std::string& dir)>;
 
-// Loading of trained models is provided by learning/ (registered by the apps that link it), so
-// eval/ itself does not depend on torch.
-using TrainedModelLoader = std::function<LoadedModel(const std::string& dir, int threads_per_policy)>;
-void RegisterTrainedModelLoader(TrainedModelLoader loader);
+// A model directory or builtin name. Directories are read by `trained` (without one, only the
+// built-ins load). Throws pg::Error naming the directory and what is wrong (not a directory,
+// missing config.json, unknown method, unreadable or corrupted weights).
+LoadedModel LoadModel(const std::string& dir, const TrainedModelLoader& trained = nullptr);
+
+// A trained model as evaluated: the paper's label, labelled or not, goal-conditioned or not
+// follow from the method.
+LoadedModel TrainedModel(const std::string& dir, const std::string& method, const std::string& input, int image_size,
+                         uint64_t train_seed, std::shared_ptr<rollout::PolicyFactory> factory);
 
 // The paper's display name of a method ("lmp" -> "Play-LMP").
 std::string MethodLabel(const std::string& method);

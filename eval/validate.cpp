@@ -23,15 +23,10 @@ double SplitValidator::Success(const rollout::PolicyFactory& factory, const std:
   for (const auto& i : instances_)
     if (task < 0 || static_cast<int>(i.task) == task) insts.push_back(i);
   if (insts.empty()) return 0.0;
-  LoadedModel m;
-  m.info.dir = "(training)";
-  m.info.method = method;
-  m.info.label = MethodLabel(method);
-  m.info.input = "state";
-  m.info.goal_conditioned = method == "lmp" || method == "gcbc";
   // Not owned: the factory outlives the evaluation.
-  m.factory = std::shared_ptr<rollout::PolicyFactory>(const_cast<rollout::PolicyFactory*>(&factory),
-                                                      [](rollout::PolicyFactory*) {});
+  const LoadedModel m = TrainedModel("(training)", method, "state", 0, 0,
+                                     std::shared_ptr<rollout::PolicyFactory>(const_cast<rollout::PolicyFactory*>(&factory),
+                                                                             [](rollout::PolicyFactory*) {}));
   const auto records = RunEvaluation(model_, {m}, insts, options_);
   std::map<std::string, std::pair<int, int>> per;  // task -> (successes, rollouts)
   for (const auto& r : records) {

@@ -7,6 +7,6 @@ target_link_libraries(pg_learn_data PUBLIC pg_policy pg_spaces pg_dataset pg_cor
 target_include_directories(pg_learn_data PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 # The torch translation units (torch/torch.h precompiled: ~27 s per unit without it).
-add_library(pg_learning modl.cpp nets.cpp model_io.cpp train.cpp policies.cpp latent.cpp)
+add_library(pg_learning modl.cpp nets.cpp model_io.cpp train.cpp policies.cpp run_dir.cpp latent.cpp)
 target_link_libraries(pg_learning PUBLIC pg_learn_data ${TORCH_LIBRARIES} PRIVATE nlohmann_json::nlohmann_json)
 target_precompile_headers(pg_learning PRIVATE <torch/torch.h>)

@@ -22,16 +22,16 @@ py::list Evaluate(const py::object& policy, const std::string& tasks_file, const
   if (py::isinstance<py::str>(policy)) {
     m = eval::LoadModel(policy.cast<std::string>());  // builtin:replay, builtin:random
   } else {
-    m.factory = AnyFactory(policy);
-    m.info.input = "state";
     if (IsTrainedPolicy(policy)) {
-      m.info.dir = PolicyDir(policy);
-      m.info.method = py::str(policy.attr("name")).cast<std::string>();
+      m = eval::TrainedModel(PolicyDir(policy), py::str(policy.attr("name")).cast<std::string>(), "state", 0, 0,
+                             AnyFactory(policy));
     } else {
+      m.factory = AnyFactory(policy);
+      m.info.input = "state";
       m.info.dir = "python";
       m.info.method = "python";
+      m.info.label = eval::MethodLabel(m.info.method);
     }
-    m.info.label = eval::MethodLabel(m.info.method);
   }
   auto model = SharedModel();
   robot::Controller ctrl(model);

@@ -11,5 +11,6 @@ add_library(pg_rollout
   episode.cpp
   perturb.cpp
   agents.cpp
-  record.cpp)
+  record.cpp
+  collect.cpp)
 target_link_libraries(pg_rollout PUBLIC pg_policy pg_tasks pg_dataset Threads::Threads)

@@ -83,9 +83,23 @@ EpisodeResult RunEpisode(Env* env, Policy* policy, const EpisodeSpec& spec) {
 
 std::vector<EpisodeResult> RunEpisodes(std::shared_ptr<const scene::Model> model, const PolicyFactory& factory,
                                        const std::vector<EpisodeSpec>& specs, const RunOptions& opt) {
+  PolicySet one;
+  one.factories = {&factory};
+  one.of.assign(specs.size(), 0);
+  return RunEpisodes(std::move(model), one, specs, opt);
+}
+
+std::vector<EpisodeResult> RunEpisodes(std::shared_ptr<const scene::Model> model, const PolicySet& policies,
+                                       const std::vector<EpisodeSpec>& specs, const RunOptions& opt) {
+  if (policies.of.size() != specs.size()) Fail("RunEpisodes", "PolicySet::of needs one entry per spec");
+  for (size_t i = 0; i < specs.size(); ++i) {
+    const int k = policies.of[i];
+    if (k >= static_cast<int>(policies.factories.size()) || (k >= 0 && !policies.factories[k]) || (k < 0 && !policies.make))
+      Fail(specs[i].name, "no policy for this episode (PolicySet)");
+  }
   struct Worker {
     std::unique_ptr<Env> env;
-    std::unique_ptr<Policy> policy;
+    std::vector<std::unique_ptr<Policy>> policies;  // per factory
   };
   std::vector<EpisodeResult> out;
   out.reserve(specs.size());
@@ -94,10 +108,15 @@ std::vector<EpisodeResult> RunEpisodes(std::shared_ptr<const scene::Model> model
       [&] {
         Worker w;
         w.env = std::make_unique<Env>(model, opt.camera ? opt.camera() : nullptr);
-        w.policy = factory.Make();
+        for (const PolicyFactory* f : policies.factories) w.policies.push_back(f->Make());
         return w;
       },
-      [&](Worker& w, int64_t i, const std::atomic<bool>&) { return RunEpisode(w.env.get(), w.policy.get(), specs[i]); },
+      [&](Worker& w, int64_t i, const std::atomic<bool>&) {
+        const int k = policies.of[static_cast<size_t>(i)];
+        if (k >= 0) return RunEpisode(w.env.get(), w.policies[static_cast<size_t>(k)].get(), specs[i]);
+        const std::unique_ptr<Policy> own = policies.make(i);
+        return RunEpisode(w.env.get(), own.get(), specs[i]);
+      },
       [&](int64_t i, EpisodeResult&& r) {
         out.push_back(std::move(r));
         if (opt.on_result) opt.on_result(i + 1, out.back());

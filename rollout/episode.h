@@ -71,4 +71,15 @@ struct RunOptions {
 std::vector<EpisodeResult> RunEpisodes(std::shared_ptr<const scene::Model> model, const PolicyFactory& factory,
                                        const std::vector<EpisodeSpec>& specs, const RunOptions& opt);
 
+// Several policies in one run (an evaluation of several models): every worker makes one policy
+// per factory; specs[i] runs with the policy of factories[of[i]], or, where of[i] < 0, with a
+// policy made for that episode alone by make(i) (e.g. the replay of its demo).
+struct PolicySet {
+  std::vector<const PolicyFactory*> factories;
+  std::vector<int> of;  // one per spec
+  std::function<std::unique_ptr<Policy>(int64_t i)> make;
+};
+std::vector<EpisodeResult> RunEpisodes(std::shared_ptr<const scene::Model> model, const PolicySet& policies,
+                                       const std::vector<EpisodeSpec>& specs, const RunOptions& opt);
+
 }  // namespace pg::rollout

@@ -39,7 +39,7 @@ set_tests_properties(coverage_tasks_report PROPERTIES FIXTURES_REQUIRED pg_tasks
 pg_test(test_apps apps/pg_sim_test.cpp apps/common_test.cpp apps/pg_collect_test.cpp)
 target_link_libraries(test_apps PRIVATE pg_apps_common pg_rollout)
 
-pg_test(test_rollout rollout/rollout_test.cpp)
+pg_test(test_rollout rollout/rollout_test.cpp rollout/collect_test.cpp)
 target_link_libraries(test_rollout PRIVATE pg_rollout)
 
 pg_test(test_eval eval/eval_test.cpp eval/tsne_test.cpp)
