@@ -21,7 +21,8 @@ STATE_DIM, ACTION_DIM, PROPRIO_DIM, NUM_TASKS = 22, 8, 8, 18
 
 def feature_dims(c):
     """(feature size, proprioceptive feature size) of learning/data.h Featurize."""
-    return (28, 11) if c.get("rot_features", 0) else (STATE_DIM, PROPRIO_DIM)
+    rf = c.get("rot_features", 0)
+    return (34 if rf == 2 else 28, 11) if rf else (STATE_DIM, PROPRIO_DIM)
 
 
 def featurize(state, c):
@@ -34,9 +35,17 @@ def featurize(state, c):
         return torch.stack([cy * cp, sy * cp, -sp, cy * sp * sr - sy * cr, sy * sp * sr + cy * cr, cp * sr], -1)
 
     s = state.double()
-    out = torch.cat([s[..., 0:3], cols(s[..., 3], s[..., 4], s[..., 5]), s[..., 6:11],
-                     cols(s[..., 11], s[..., 12], s[..., 13]), s[..., 14:22]], -1)
-    return out.float()
+    b = cols(s[..., 11], s[..., 12], s[..., 13]).float()
+    out = torch.cat([s[..., 0:3], cols(s[..., 3], s[..., 4], s[..., 5]), s[..., 6:11], b.double(), s[..., 14:22]], -1).float()
+    if c.get("rot_features", 0) == 2:
+        # The block relative to the gripper, in the world frame and in the block's frame (float
+        # columns, double products, as learning/data.cpp).
+        d = s[..., 8:11] - s[..., 0:3]
+        c0, c1 = b[..., 0:3].double(), b[..., 3:6].double()
+        c2 = torch.linalg.cross(c0, c1)
+        rel = torch.cat([d, (c0 * d).sum(-1, keepdim=True), (c1 * d).sum(-1, keepdim=True), (c2 * d).sum(-1, keepdim=True)], -1)
+        out = torch.cat([out, rel.float()], -1)
+    return out
 
 
 class PgNet(nn.Module):

@@ -70,6 +70,11 @@ void CommonFields(CommonConfig& c, std::vector<Field>& f) {
   D("ema", c.ema, 0.0, 0.99999);
   I("policy_frames", c.policy_frames, 0, 1000);
   D("static_keep", c.static_keep, 0.0, 1.0);
+  I("glue_episodes", c.glue_episodes, 0, 1);
+  D("event_goal", c.event_goal, 0.0, 1.0);
+  I("event_tail", c.event_tail, 0, 1000);
+  I("event_stable", c.event_stable, 1, 1000);
+  I("event_max", c.event_max, 2, 100000);
   D("rest_goal_keep", c.rest_goal_keep, 0.0, 1.0);
   I("cosine", c.cosine, 0, 1);
   D("lr_final", c.lr_final, 0.0, 1.0);
@@ -79,7 +84,7 @@ void CommonFields(CommonConfig& c, std::vector<Field>& f) {
   I("mixtures", c.mixtures, 1, 64);
   I("bins", c.bins, 2, 65536);
   D("log_scale_min", c.log_scale_min, -20.0, 0.0);
-  I("rot_features", c.rot_features, 0, 1);
+  I("rot_features", c.rot_features, 0, 2);
   D("std_floor", c.std_floor, 0.0, 10.0);
   D("state_noise", c.state_noise, 0.0, 10.0);
   I("data_range", c.data_range, 0, 1);

@@ -45,6 +45,17 @@ struct CommonConfig {
   // more samples carry a goal the arm still has to bring about, as every evaluation goal does.
   // 1 = uniform over windows.
   double static_keep = 1.0;
+  // Diagnostic (play methods): 1 = the training episodes, in file order, are joined into one, so
+  // that windows run across the episodes' ends (an expert file then looks like chained play
+  // whose behaviours end in a jump to the next demo's start). 0 = windows stay inside episodes.
+  int glue_episodes = 0;
+  // Play samples (gcbc): with probability event_goal a sample's window runs from a uniformly drawn
+  // step to the end of the next change of the scene (block, door, drawer, lamps: the scene differs
+  // from the start's, then holds still for event_stable steps) plus U(0, event_tail) steps — the
+  // kind of goal every evaluation gives (one behaviour done, the arm off it). Starts with no such
+  // change within event_max steps, and the other samples, use the uniform windows.
+  double event_goal = 0.0;
+  int event_tail = 20, event_stable = 15, event_max = 240;
   // Play samples: a window whose goal step finds the arm moving (the end effector travelled
   // 3 mm or more over the 3 steps before it) is kept with probability rest_goal_keep (else drawn
   // again), so that more goals are states the arm comes to rest in, as every evaluation goal (a

@@ -120,7 +120,7 @@ TrainData LoadTrainData(const std::string& path, Method method, ObsKind obs, int
   return td;
 }
 
-int FeatureDim(const CommonConfig& c) { return c.rot_features ? 28 : kStateDim; }
+int FeatureDim(const CommonConfig& c) { return c.rot_features == 2 ? 34 : c.rot_features ? 28 : kStateDim; }
 int ProprioDim(const CommonConfig& c) { return c.rot_features ? 11 : kProprioDim; }
 
 bool SceneChanges(const float* a, const float* b) {
@@ -141,6 +141,58 @@ bool SceneChanges(const float* a, const float* b) {
   return false;
 }
 
+namespace {
+// SceneChanges on rot_features-1 features.
+bool FeatureSceneChanges(const float* fa, const float* fb) {
+  double d2 = 0;
+  for (int k = 11; k < 14; ++k) d2 += (fa[k] - fb[k]) * (fa[k] - fb[k]);
+  if (d2 > 0.02 * 0.02) return true;
+  for (int k = 14; k < 20; ++k)
+    if (std::fabs(fa[k] - fb[k]) > 0.3f) return true;
+  for (int k = 20; k < 22; ++k)
+    if (std::fabs(fa[k] - fb[k]) > 0.1f) return true;
+  for (int k = 25; k < 28; ++k)
+    if (std::fabs(fa[k] - fb[k]) > 0.5f) return true;
+  return false;
+}
+}  // namespace
+
+EventEnds ComputeEventEnds(const std::vector<EpisodeData>& eps, int stable, int max_steps) {
+  CommonConfig rc;
+  rc.rot_features = 1;
+  constexpr int F = 28;
+  EventEnds ev;
+  for (const auto& e : eps) {
+    const int64_t n = e.n;
+    std::vector<float> f(static_cast<size_t>(n * F));
+    for (int64_t t = 0; t < n; ++t) Featurize(&e.state[t * kStateDim], rc, &f[t * F]);
+    // settled[v]: the scene holds from v to v + stable.
+    std::vector<uint8_t> settled(static_cast<size_t>(n), 0);
+    for (int64_t v = 0; v + stable < n; ++v) {
+      bool moved = false;
+      for (int64_t u = v + 1; u <= v + stable && !moved; ++u) moved = FeatureSceneChanges(&f[v * F], &f[u * F]);
+      settled[v] = !moved;
+    }
+    std::vector<int32_t> end(static_cast<size_t>(n), -1);
+    for (int64_t t = 0; t < n; ++t) {
+      int64_t c = -1;
+      for (int64_t u = t + 1; u < n && u <= t + max_steps; ++u)
+        if (FeatureSceneChanges(&f[t * F], &f[u * F])) {
+          c = u;
+          break;
+        }
+      if (c < 0) continue;
+      for (int64_t v = c; v < n && v <= c + max_steps; ++v)
+        if (settled[v]) {
+          end[t] = static_cast<int32_t>(v);
+          break;
+        }
+    }
+    ev.steps += n;
+    ev.end.push_back(std::move(end));
+  }
+  return ev;
+}
 
 namespace {
 // Columns 0 and 1 of Rz(yaw) Ry(pitch) Rx(roll).
@@ -162,6 +214,19 @@ void Featurize(const float* s, const CommonConfig& c, float* out) {
   std::copy(s + 6, s + 11, out + 9);  // fingers, block position
   RotColumns(s[11], s[12], s[13], out + 14);
   std::copy(s + 14, s + kStateDim, out + 20);  // door, drawer, buttons, lamps
+  if (c.rot_features == 2) {
+    // The block relative to the gripper: in the world frame, then in the block's own frame
+    // (R^T d with R = Rz Ry Rx of the block; columns 0 and 1 are out[14..19], column 2 = c0 x c1).
+    const double d[3] = {double(s[8]) - s[0], double(s[9]) - s[1], double(s[10]) - s[2]};
+    const float* c0 = out + 14;
+    const float* c1 = out + 17;
+    const double c2[3] = {double(c0[1]) * c1[2] - double(c0[2]) * c1[1], double(c0[2]) * c1[0] - double(c0[0]) * c1[2],
+                          double(c0[0]) * c1[1] - double(c0[1]) * c1[0]};
+    for (int i = 0; i < 3; ++i) out[28 + i] = static_cast<float>(d[i]);
+    out[31] = static_cast<float>(c0[0] * d[0] + c0[1] * d[1] + c0[2] * d[2]);
+    out[32] = static_cast<float>(c1[0] * d[0] + c1[1] * d[1] + c1[2] * d[2]);
+    out[33] = static_cast<float>(c2[0] * d[0] + c2[1] * d[1] + c2[2] * d[2]);
+  }
 }
 
 Normalizer ComputeNormalizer(const std::vector<EpisodeData>& eps, const CommonConfig& c) {

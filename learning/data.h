@@ -64,6 +64,16 @@ void Featurize(const float* state, const CommonConfig& c, float* out);
 // of its travel, or a lamp switched (CommonConfig::static_keep).
 bool SceneChanges(const float* a, const float* b);
 
+// For every step t of every episode, the end of the next scene change (CommonConfig::event_goal):
+// the first step v >= c where c is the first step within event_max after t whose scene
+// SceneChanges from t's, and v's scene does not SceneChange over the next event_stable steps;
+// -1 where there is none (within event_max of c, or before the episode ends).
+struct EventEnds {
+  std::vector<std::vector<int32_t>> end;  // [episode][t]
+  int64_t steps = 0;                       // all steps of all episodes
+};
+EventEnds ComputeEventEnds(const std::vector<EpisodeData>& eps, int stable, int max_steps);
+
 // Per-feature mean and standard deviation over the given episodes' states; a standard deviation
 // below 1e-6 (a constant column, e.g. a lamp never lit) is replaced by 1, any other is floored at
 // c.std_floor.

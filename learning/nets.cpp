@@ -312,10 +312,13 @@ torch::Tensor InputNoise(const NetSpec& spec, int64_t B, int64_t P, Rng& rng) {
   const CommonConfig& c = spec.config.common();
   if (c.state_noise <= 0 || spec.obs != ObsKind::kState) return torch::Tensor();
   const int F = FeatureDim(c);
-  const int continuous = F - 6;  // the last six: three buttons, three lamps
+  // Buttons and lamps (six features after door and drawer) get none; rot_features 2 appends six
+  // continuous relative features after them.
+  const int discrete_begin = (c.rot_features ? 28 : kStateDim) - 6, discrete_end = discrete_begin + 6;
   std::vector<float> v(static_cast<size_t>(B * P * F), 0.0f);
   for (int64_t i = 0; i < B * P; ++i)
-    for (int k = 0; k < continuous; ++k) v[i * F + k] = static_cast<float>(c.state_noise * rng.Normal());
+    for (int k = 0; k < F; ++k)
+      if (k < discrete_begin || k >= discrete_end) v[i * F + k] = static_cast<float>(c.state_noise * rng.Normal());
   return torch::from_blob(v.data(), {B, P, F}).clone();
 }
 

@@ -18,6 +18,7 @@
 #include "core/build_info.h"
 #include "core/dir_lock.h"
 #include "core/error.h"
+#include "core/progress.h"
 #include "core/files.h"
 #include "core/hash.h"
 #include "core/json_file.h"
@@ -46,12 +47,30 @@ struct Drawn {
   torch::Tensor eps;
 };
 
-Drawn Draw(const std::vector<EpisodeData>& eps, const WindowSampler& ws, Rng& rng, const NetSpec& spec) {
+Drawn Draw(const std::vector<EpisodeData>& eps, const WindowSampler& ws, Rng& rng, const NetSpec& spec,
+           const EventEnds* ev = nullptr) {
   const CommonConfig& c = spec.config.common();
   const int kappa = ws.DrawKappa(rng);
   std::vector<Window> w(static_cast<size_t>(c.batch));
   std::vector<std::vector<int>> po(w.size());
   for (size_t i = 0; i < w.size(); ++i) {
+    if (ev && rng.Uniform(0.0, 1.0) < c.event_goal) {
+      // A start uniformly over all steps; its window ends where the next scene change settles.
+      uint64_t r = rng.Below(static_cast<uint64_t>(ev->steps));
+      size_t ep = 0;
+      while (r >= static_cast<uint64_t>(eps[ep].n)) r -= static_cast<uint64_t>(eps[ep++].n);
+      const int64_t t = static_cast<int64_t>(r);
+      const int32_t end = ev->end[ep][static_cast<size_t>(t)];
+      const uint64_t tail = rng.Below(static_cast<uint64_t>(c.event_tail) + 1);
+      if (end > t) {
+        const int64_t g = std::min<int64_t>(eps[ep].n - 1, end + static_cast<int64_t>(tail));
+        w[i] = Window{static_cast<int>(ep), t, static_cast<int>(g - t + 1)};
+        po[i].clear();
+        for (int j = 0; j < std::max(1, c.policy_frames); ++j)
+          po[i].push_back(static_cast<int>(rng.Below(static_cast<uint64_t>(w[i].length - 1))));
+        continue;
+      }
+    }
     for (int tries = 0;; ++tries) {
       w[i] = ws.Draw(rng, kappa);
       po[i].clear();
@@ -163,47 +182,6 @@ void ReadCheckpoint(const std::string& path, Net& net, Adam& opt, int64_t* step,
   metrics->assign(reinterpret_cast<const char*>(mt.data_ptr<uint8_t>()), static_cast<size_t>(mt.numel()));
 }
 
-// --- progress ----------------------------------------------------------------------------
-class Progress {
- public:
-  Progress(std::string label, int64_t total, int64_t start, bool quiet)
-      : label_(std::move(label)), total_(total), start_step_(start), quiet_(quiet), tty_(isatty(2)) {
-    t0_ = last_ = std::chrono::steady_clock::now();
-  }
-  void Update(int64_t step, double loss, double val, bool force = false) {
-    if (quiet_) return;
-    const auto now = std::chrono::steady_clock::now();
-    const double since = std::chrono::duration<double>(now - last_).count();
-    if (!force && since < (tty_ ? 0.25 : 5.0)) return;
-    last_ = now;
-    const double el = std::chrono::duration<double>(now - t0_).count();
-    const double rate = el > 0 ? (step - start_step_) / el : 0;
-    const double eta = rate > 0 ? (total_ - step) / rate : 0;
-    char v[32] = "";
-    if (std::isfinite(val)) std::snprintf(v, sizeof v, " val %.4f", val);
-    if (tty_) {
-      const int w = 24, f = static_cast<int>(w * step / std::max<int64_t>(total_, 1));
-      std::fprintf(stderr, "\r%s [%s%s] %lld/%lld loss %.4f%s %.1f steps/s ETA %dm%02ds   ", label_.c_str(),
-                   std::string(f, '#').c_str(), std::string(w - f, '.').c_str(), static_cast<long long>(step),
-                   static_cast<long long>(total_), loss, v, rate, static_cast<int>(eta) / 60, static_cast<int>(eta) % 60);
-    } else {
-      std::fprintf(stderr, "%s: step %lld/%lld loss %.4f%s %.2f steps/s ETA %dm%02ds\n", label_.c_str(),
-                   static_cast<long long>(step), static_cast<long long>(total_), loss, v, rate,
-                   static_cast<int>(eta) / 60, static_cast<int>(eta) % 60);
-    }
-    std::fflush(stderr);
-  }
-  void Finish() {
-    if (!quiet_ && tty_) std::fprintf(stderr, "\n");
-  }
-
- private:
-  std::string label_;
-  int64_t total_, start_step_;
-  bool quiet_, tty_;
-  std::chrono::steady_clock::time_point t0_, last_;
-};
-
 std::string Fmt(double x) {
   if (!std::isfinite(x)) return "";
   char b[32];
@@ -260,6 +238,12 @@ void TrainOne(const Job& job, const AnyConfig& config, ObsKind obs, const TrainD
   net->Init(init);
   Adam opt(net, c);
   const WindowSampler sampler(Lengths(train), c.kappa_low, c.kappa_high);
+  EventEnds events;
+  if (c.event_goal > 0 && UsesPlay(spec.method())) {
+    if (spec.method() != Method::kGcbc) Fail(job.dir, "config key 'event_goal': gcbc only");
+    if (c.policy_frames == 0) Fail(job.dir, "config key 'event_goal': needs policy_frames >= 1");
+    events = ComputeEventEnds(train, c.event_stable, c.event_max);
+  }
 
   std::vector<Drawn> vb;
   if (!val.empty() && c.val_every > 0) {
@@ -308,14 +292,14 @@ void TrainOne(const Job& job, const AnyConfig& config, ObsKind obs, const TrainD
     return sr;
   };
 
-  Progress prog(job.label, steps, step, quiet);
+  Progress prog(job.label, steps, "steps", step, quiet);
   double loss_avg = NAN, nll_avg = 0, kl_avg = 0;
   double last_val = NAN;
   int n_avg = 0;
   double sum_loss = 0, sum_nll = 0, sum_kl = 0;
   net->train();
   while (step < steps) {
-    const Drawn d = Draw(train, sampler, rng, spec);
+    const Drawn d = Draw(train, sampler, rng, spec, events.steps > 0 ? &events : nullptr);
     opt.lr = LrAt(c, step + 1, steps);
     const Losses L = TrainStep(net, opt, d.batch, d.eps, c.grad_clip);
     ++step;
@@ -342,7 +326,12 @@ void TrainOne(const Job& job, const AnyConfig& config, ObsKind obs, const TrainD
       sum_loss = sum_nll = sum_kl = 0;
       n_avg = 0;
     }
-    prog.Update(step, std::isfinite(loss_avg) ? loss_avg : lt, last_val, step == steps);
+    {
+      char detail[64];
+      const int n = std::snprintf(detail, sizeof detail, "loss %.4f", std::isfinite(loss_avg) ? loss_avg : lt);
+      if (std::isfinite(last_val)) std::snprintf(detail + n, sizeof detail - n, " val %.4f", last_val);
+      prog.Update(step, detail, step == steps);
+    }
     if (checkpoint_every > 0 && step % checkpoint_every == 0 && step < steps) {
       WriteCheckpoint(ckpt, net, opt, step, rng, seconds(), metrics);
       WriteFileAtomic(job.dir + "/metrics.csv", metrics);
@@ -457,6 +446,17 @@ void Train(const TrainOptions& in) {
                 resume ? in.resume + "/config.json" : (o.config_path.empty() ? std::string("the default config") : o.config_path));
   }
   RelabelLead(&td.train, r.config.common().label_lead);  // once, before any per-task split
+  if (r.config.common().glue_episodes && UsesPlay(o.method) && td.train.size() > 1) {
+    EpisodeData all;
+    all.name = "glued";
+    for (auto& e : td.train) {
+      all.state.insert(all.state.end(), e.state.begin(), e.state.end());
+      all.actions.insert(all.actions.end(), e.actions.begin(), e.actions.end());
+      all.n += e.n;
+    }
+    if (td.h == 0) td.train = {std::move(all)};
+    else Fail(o.data, "glue_episodes: state observations only");
+  }
   RelabelLead(&td.val, r.config.common().label_lead);
   if (o.method == Method::kBc)
     for (int t : tasks) {

@@ -166,6 +166,54 @@ TEST_CASE("Features: rotation-matrix columns are the rotation, continuous across
   REQUIRE(FeatureDim(e) == kStateDim);
 }
 
+TEST_CASE("Features: rot_features 2 appends the block relative to the gripper, in the world and the block's frame") {
+  CommonConfig c;
+  c.rot_features = 2;
+  REQUIRE(FeatureDim(c) == 34);
+  REQUIRE(ProprioDim(c) == 11);
+  float s[kStateDim] = {};
+  s[0] = 0.1f, s[1] = -0.2f, s[2] = 0.7f;          // gripper
+  s[8] = 0.3f, s[9] = -0.1f, s[10] = 0.65f;        // block
+  s[13] = static_cast<float>(M_PI / 2);            // block yawed a quarter turn
+  std::vector<float> f(34), g(28);
+  Featurize(s, c, f.data());
+  CommonConfig one;
+  Featurize(s, one, g.data());
+  for (int k = 0; k < 28; ++k) CHECK(f[k] == g[k]);  // the first 28 are rot_features 1's
+  CHECK(f[28] == Approx(0.2).epsilon(1e-5));
+  CHECK(f[29] == Approx(0.1).epsilon(1e-5));
+  CHECK(f[30] == Approx(-0.05).epsilon(1e-4));
+  // In the block's frame (x axis = world y after the quarter turn): (0.1, -0.2, -0.05).
+  CHECK(f[31] == Approx(0.1).epsilon(1e-4));
+  CHECK(f[32] == Approx(-0.2).epsilon(1e-4));
+  CHECK(f[33] == Approx(-0.05).epsilon(1e-4));
+}
+
+TEST_CASE("Event ends: a start's window ends where the next change of the scene has settled") {
+  // One episode: the arm moves, then from step 10 to 19 the drawer opens by 0.3, then nothing.
+  EpisodeData e;
+  e.n = 60;
+  e.state.assign(static_cast<size_t>(e.n) * kStateDim, 0.0f);
+  e.actions.assign(static_cast<size_t>(e.n) * kActionDim, 0.0f);
+  for (int64_t t = 0; t < e.n; ++t) {
+    float* s = &e.state[t * kStateDim];
+    s[0] = 0.01f * static_cast<float>(t);
+    s[15] = t < 10 ? 0.0f : t < 20 ? 0.03f * static_cast<float>(t - 9) : 0.3f;
+  }
+  const EventEnds ev = ComputeEventEnds({e}, 5, 100);
+  REQUIRE(ev.steps == 60);
+  REQUIRE(ev.end.size() == 1);
+  // From step 0 the drawer has moved by more than 0.1 (SceneChanges' threshold) at step 13
+  // (0.12); from step 16 (0.21) it moves less than 0.1 over the next 5 steps (to 0.3): the end
+  // is 16 — "holds still" is measured with SceneChanges' thresholds.
+  CHECK(ev.end[0][0] == 16);
+  CHECK(ev.end[0][5] == 16);
+  CHECK(ev.end[0][14] == 18);  // from 0.15: changed at step 18 (0.27), which then holds (to 0.3)
+  // Once the drawer is open there is no further change: no end.
+  CHECK(ev.end[0][25] == -1);
+  CHECK(ev.end[0][59] == -1);
+}
+
 TEST_CASE("Label lead and the action range: pose labels from H steps later, bins over the data's range") {
   test::TempDir dir;
   const std::string play = (dir.path / "play.h5").string();

@@ -185,6 +185,22 @@ TEST_CASE("rest_goal_keep: redraws play windows whose goal finds the arm moving;
   CHECK(model("rest_bc_off", Method::kBc, "") == model("rest_bc_on", Method::kBc, ", \"rest_goal_keep\": 0.1"));
 }
 
+TEST_CASE("glue_episodes and event_goal change what play trains on, off they change nothing, LMP refuses event_goal") {
+  Data& d = Shared();
+  auto model = [&](const std::string& name, Method m, const std::string& extra) {
+    const std::string bytes = test::ReadBytes(TrainExtra(d, name, m, extra, 30) + "/model.pt");
+    REQUIRE(bytes.size() > 1000);
+    return bytes;
+  };
+  const std::string off = model("diag_off", Method::kGcbc, "");
+  CHECK(off != model("glue_on", Method::kGcbc, ", \"glue_episodes\": 1"));
+  CHECK(off == model("glue_off", Method::kGcbc, ", \"glue_episodes\": 0"));
+  CHECK(off != model("event_on", Method::kGcbc, ", \"event_goal\": 1.0, \"event_stable\": 2"));
+  CHECK(off == model("event_zero", Method::kGcbc, ", \"event_goal\": 0.0"));
+  CHECK_THROWS_WITH(TrainExtra(d, "event_lmp", Method::kLmp, ", \"event_goal\": 0.5", 30),
+                    Catch::Contains("event_goal") && Catch::Contains("gcbc only"));
+}
+
 TEST_CASE("Trained models act as rollout::Policy objects: seeded, bounded, replanning") {
   Data& d = Shared();
   const Run lmp = TrainTiny(d.dir.path, "pol_lmp", Method::kLmp, d.play, 20);
