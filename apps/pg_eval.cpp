@@ -184,14 +184,14 @@ int EvalMain(int argc, char** argv) {
   po.plan_mean = o.plan_mean;
   po.sample_noise = o.sample_noise;
   po.chunk_exec = o.chunk_exec;
-  const eval::TrainedModelLoader trained = [po](const std::string& dir) {
+  const eval::AgentLoader trained = [po](const std::string& dir) {
     learning::TrainedRun r = learning::LoadTrainedRun(dir, po);
-    return eval::TrainedModel(dir, r.method, r.obs, r.image_size, r.train_seed, std::move(r.factory));
+    return eval::TrainedAgent(dir, r.method, r.obs, r.image_size, r.train_seed, std::move(r.factory));
   };
-  std::vector<eval::LoadedModel> ms;
-  std::vector<eval::ModelInfo> infos;
+  std::vector<eval::Agent> ms;
+  std::vector<eval::AgentInfo> infos;
   for (const auto& d : o.models) {
-    ms.push_back(eval::LoadModel(d, trained));
+    ms.push_back(eval::LoadAgent(d, trained));
     infos.push_back(ms.back().info);
   }
   std::vector<eval::TaskInstance> instances = eval::LoadInstances(o.tasks, o.split, ctrl);

@@ -90,7 +90,7 @@ double PolicyStep(int n) {
   Net net(Spec(Method::kLmp));
   Rng rng(2);
   net->Init(rng);
-  SaveModel(dir, net, -1);
+  SaveNet(dir, net, -1);
   auto p = LoadPolicies(dir)->Make();
   std::filesystem::remove_all(dir);
   rollout::Goal g;

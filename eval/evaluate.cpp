@@ -26,7 +26,7 @@ std::vector<Job> MakeJobs(size_t levels, size_t models, size_t instances) {
   return jobs;
 }
 
-rollout::EpisodeSpec MakeSpec(const TaskInstance& inst, const ModelInfo& m, double level, const EvalOptions& o) {
+rollout::EpisodeSpec MakeSpec(const TaskInstance& inst, const AgentInfo& m, double level, const EvalOptions& o) {
   rollout::EpisodeSpec spec;
   const uint64_t s = rollout::SubSeed(o.seed, static_cast<uint64_t>(inst.task), static_cast<uint64_t>(inst.index));
   spec.name = m.dir + " " + tasks::Name(inst.task) + "/" + inst.demo;
@@ -45,7 +45,7 @@ rollout::EpisodeSpec MakeSpec(const TaskInstance& inst, const ModelInfo& m, doub
 }
 
 std::vector<RolloutRecord> RunEvaluation(const std::shared_ptr<const scene::Model>& model,
-                                         const std::vector<LoadedModel>& models,
+                                         const std::vector<Agent>& models,
                                          const std::vector<TaskInstance>& instances, const EvalOptions& o,
                                          const std::function<void(int64_t, int64_t)>& progress,
                                          const CameraFactory& make_camera) {
@@ -108,7 +108,7 @@ std::vector<RolloutRecord> RunEvaluation(const std::shared_ptr<const scene::Mode
   for (size_t k = 0; k < mine.size(); ++k) {
     const int64_t j = mine[k];
     const Job& job = all[j];
-    const LoadedModel& m = models[job.model];
+    const Agent& m = models[job.model];
     const TaskInstance& inst = instances[job.instance];
     const rollout::EpisodeResult& r = results[k];
     RolloutRecord rec;

@@ -56,7 +56,7 @@ struct Job {
 std::vector<Job> MakeJobs(size_t levels, size_t models, size_t instances);
 
 // The episode spec of a job (shared by RunEvaluation, --rerun and the video pass).
-rollout::EpisodeSpec MakeSpec(const TaskInstance& inst, const ModelInfo& m, double level, const EvalOptions& o);
+rollout::EpisodeSpec MakeSpec(const TaskInstance& inst, const AgentInfo& m, double level, const EvalOptions& o);
 
 // A camera of the given image size for pixel models (render::EnvCamera).
 using CameraFactory = std::function<std::unique_ptr<rollout::ImageSource>(int size)>;
@@ -64,7 +64,7 @@ using CameraFactory = std::function<std::unique_ptr<rollout::ImageSource>(int si
 // Runs this shard's jobs; records in job order, bit-identical for every thread count.
 // `camera_size` > 0 gives every Env a camera (pixel models). `progress(done, total)`.
 std::vector<RolloutRecord> RunEvaluation(const std::shared_ptr<const scene::Model>& model,
-                                         const std::vector<LoadedModel>& models,
+                                         const std::vector<Agent>& models,
                                          const std::vector<TaskInstance>& instances, const EvalOptions& o,
                                          const std::function<void(int64_t, int64_t)>& progress = nullptr,
                                          const CameraFactory& make_camera = nullptr);
@@ -86,7 +86,7 @@ struct MethodSummary {
   std::map<std::string, int64_t> per_task_n;
   double mean_end = 0;        // same, success at the end
 };
-std::vector<MethodSummary> Summarize(const std::vector<RolloutRecord>& records, const std::vector<ModelInfo>& models);
+std::vector<MethodSummary> Summarize(const std::vector<RolloutRecord>& records, const std::vector<AgentInfo>& models);
 
 // Reports: the paper's table, per-task table, LMP differences (Markdown); summary and per-task
 // CSV; everything as JSON.

@@ -16,8 +16,8 @@ std::string MethodLabel(const std::string& method) {
   return method;
 }
 
-LoadedModel LoadModel(const std::string& dir, const TrainedModelLoader& trained) {
-  LoadedModel m;
+Agent LoadAgent(const std::string& dir, const AgentLoader& trained) {
+  Agent m;
   m.info.dir = dir;
   if (dir == "builtin:replay" || dir == "builtin:random") {
     m.info.method = dir.substr(8);
@@ -34,9 +34,9 @@ LoadedModel LoadModel(const std::string& dir, const TrainedModelLoader& trained)
   return trained(dir);
 }
 
-LoadedModel TrainedModel(const std::string& dir, const std::string& method, const std::string& input, int image_size,
+Agent TrainedAgent(const std::string& dir, const std::string& method, const std::string& input, int image_size,
                          uint64_t train_seed, std::shared_ptr<rollout::PolicyFactory> factory) {
-  LoadedModel m;
+  Agent m;
   m.info.dir = dir;
   m.info.method = method;
   m.info.input = input;

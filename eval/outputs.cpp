@@ -24,7 +24,7 @@ std::string Num(double v) { return ExactNumber(v); }
 }  // namespace
 
 // models.json: what each evaluated model is (merging needs it without loading the models).
-std::string ModelsJson(const std::vector<ModelInfo>& ms) {
+std::string ModelsJson(const std::vector<AgentInfo>& ms) {
   nlohmann::ordered_json j = nlohmann::ordered_json::array();
   for (const auto& m : ms)
     j.push_back({{"dir", m.dir}, {"method", m.method}, {"label", m.label}, {"labels", m.labels}, {"input", m.input},
@@ -32,13 +32,13 @@ std::string ModelsJson(const std::vector<ModelInfo>& ms) {
   return j.dump(1) + "\n";
 }
 
-std::vector<ModelInfo> ParseModelsJson(const std::string& text, const std::string& where) {
-  std::vector<ModelInfo> out;
+std::vector<AgentInfo> ParseModelsJson(const std::string& text, const std::string& where) {
+  std::vector<AgentInfo> out;
   try {
     const auto j = ParseJsonText(text, where);
     if (!j.is_array()) Fail(where, "not a models.json (expected an array)");
     for (const auto& e : j) {
-      ModelInfo m;
+      AgentInfo m;
       m.dir = e.at("dir").get<std::string>();
       m.method = e.at("method").get<std::string>();
       m.label = e.at("label").get<std::string>();
@@ -87,7 +87,7 @@ const std::vector<std::string>& IdentityKeys() {
   return keys;
 }
 
-std::string ConfigJson(const EvalConfig& o, const std::vector<ModelInfo>& ms, const std::string& tasks_hash,
+std::string ConfigJson(const EvalConfig& o, const std::vector<AgentInfo>& ms, const std::string& tasks_hash,
                        size_t instances) {
   std::string s = "{\"command\": " + JsonString(o.app) + ", \"tasks\": " + JsonString(o.tasks) + ", \"split\": " +
                   JsonString(o.split) + ", \"seed\": " + std::to_string(o.eval.seed) + ", \"horizon\": " +
@@ -124,7 +124,7 @@ void EvalOutputs::Commit() {
 }
 
 std::string AddReports(EvalOutputs* files, const std::vector<RolloutRecord>& records,
-                       const std::vector<ModelInfo>& ms, const std::string& config, bool robustness) {
+                       const std::vector<AgentInfo>& ms, const std::string& config, bool robustness) {
   const auto summary = Summarize(records, ms);
   const std::string title = robustness ? "Robustness to end-effector perturbation" : "18-task evaluation";
   const std::string md = ReportMarkdown(summary, title);
@@ -147,7 +147,7 @@ MergedEvaluation MergeParts(const std::vector<std::string>& dirs, const std::str
   // seed, horizon, policy options, levels, app, number of shards), every job exactly once, every
   // record consistent with the job it claims to be.
   std::vector<RolloutRecord> all;
-  std::vector<ModelInfo> ms;
+  std::vector<AgentInfo> ms;
   std::string models_json;
   nlohmann::ordered_json identity;
   std::vector<double> levels;

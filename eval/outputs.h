@@ -26,7 +26,7 @@ struct EvalConfig {
 };
 
 // config.json of an evaluation (models by path and by content, the task set by hash).
-std::string ConfigJson(const EvalConfig& c, const std::vector<ModelInfo>& ms, const std::string& tasks_hash,
+std::string ConfigJson(const EvalConfig& c, const std::vector<AgentInfo>& ms, const std::string& tasks_hash,
                        size_t instances);
 // The keys of config.json that identify an evaluation: --merge refuses parts whose values differ
 // (threads, shard K and git may differ).
@@ -36,8 +36,8 @@ const std::vector<std::string>& IdentityKeys();
 std::string ModelIdentity(const std::string& dir);
 
 // models.json: what each evaluated model is (merging needs it without loading the models).
-std::string ModelsJson(const std::vector<ModelInfo>& ms);
-std::vector<ModelInfo> ParseModelsJson(const std::string& text, const std::string& where);
+std::string ModelsJson(const std::vector<AgentInfo>& ms);
+std::vector<AgentInfo> ParseModelsJson(const std::string& text, const std::string& where);
 
 // The files of an evaluation directory, written as one group (core/files.h FileGroup): nothing
 // is renamed into place until every file was written, so a full disk or a failure leaves the
@@ -58,7 +58,7 @@ class EvalOutputs {
 
 // Adds the reports (results.md, summary.csv, results.json, robustness plots when there is more
 // than one level) to `files`; returns results.md's text.
-std::string AddReports(EvalOutputs* files, const std::vector<RolloutRecord>& records, const std::vector<ModelInfo>& ms,
+std::string AddReports(EvalOutputs* files, const std::vector<RolloutRecord>& records, const std::vector<AgentInfo>& ms,
                        const std::string& config, bool robustness);
 
 // The parts of one sharded evaluation combined: the same identity (IdentityKeys, the same
@@ -66,7 +66,7 @@ std::string AddReports(EvalOutputs* files, const std::vector<RolloutRecord>& rec
 // Throws pg::Error naming the part's file and key otherwise.
 struct MergedEvaluation {
   std::vector<RolloutRecord> records;  // in job order
-  std::vector<ModelInfo> models;
+  std::vector<AgentInfo> models;
   std::string models_json, config;     // the first part's
 };
 // `name` is how errors about the set of parts name it (pg-eval: "--merge").

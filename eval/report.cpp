@@ -40,7 +40,7 @@ double T975(int df) {
 
 }  // namespace
 
-std::vector<MethodSummary> Summarize(const std::vector<RolloutRecord>& records, const std::vector<ModelInfo>& models) {
+std::vector<MethodSummary> Summarize(const std::vector<RolloutRecord>& records, const std::vector<AgentInfo>& models) {
   // Methods in first-seen model order; levels ascending.
   std::vector<std::string> methods;
   for (const auto& m : models)

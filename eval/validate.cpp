@@ -24,7 +24,7 @@ double SplitValidator::Success(const rollout::PolicyFactory& factory, const std:
     if (task < 0 || static_cast<int>(i.task) == task) insts.push_back(i);
   if (insts.empty()) return 0.0;
   // Not owned: the factory outlives the evaluation.
-  const LoadedModel m = TrainedModel("(training)", method, "state", 0, 0,
+  const Agent m = TrainedAgent("(training)", method, "state", 0, 0,
                                      std::shared_ptr<rollout::PolicyFactory>(const_cast<rollout::PolicyFactory*>(&factory),
                                                                              [](rollout::PolicyFactory*) {}));
   const auto records = RunEvaluation(model_, {m}, insts, options_);

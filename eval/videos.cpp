@@ -51,7 +51,7 @@ render::Image Beside(const render::Image& a, const render::Image& b) {
 
 }  // namespace
 
-std::vector<std::string> WriteVideos(const std::shared_ptr<const scene::Model>& model, const std::vector<LoadedModel>& ms,
+std::vector<std::string> WriteVideos(const std::shared_ptr<const scene::Model>& model, const std::vector<Agent>& ms,
                                      const std::vector<TaskInstance>& instances, const std::vector<RolloutRecord>& records,
                                      const EvalOptions& eval, const VideoOptions& v,
                                      const std::function<void(int64_t done, int64_t total)>& progress) {
@@ -90,7 +90,7 @@ std::vector<std::string> WriteVideos(const std::shared_ptr<const scene::Model>& 
       [&](Ctx& c, int64_t k, const std::atomic<bool>&) {
         const Job& job = jobs[static_cast<size_t>(k)];
         const auto& inst = instances[job.ii];
-        const LoadedModel& m = ms[job.mi];
+        const Agent& m = ms[job.mi];
         const rollout::EpisodeSpec spec = MakeSpec(inst, m.info, eval.levels[0], eval);
         std::unique_ptr<rollout::Policy> owned =
             m.factory ? m.factory->Make() : std::make_unique<rollout::ReplayPolicy>(inst.demo_actions);

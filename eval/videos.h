@@ -25,7 +25,7 @@ struct VideoOptions {
 // the same for any thread count. `records` are the whole (unsharded) run's, in job order: each
 // re-run must reach its recorded final hash. Returns one line per rollout that did not;
 // `progress(done, total)` is called on the calling thread.
-std::vector<std::string> WriteVideos(const std::shared_ptr<const scene::Model>& model, const std::vector<LoadedModel>& ms,
+std::vector<std::string> WriteVideos(const std::shared_ptr<const scene::Model>& model, const std::vector<Agent>& ms,
                                      const std::vector<TaskInstance>& instances, const std::vector<RolloutRecord>& records,
                                      const EvalOptions& eval, const VideoOptions& v,
                                      const std::function<void(int64_t done, int64_t total)>& progress = nullptr);

@@ -27,7 +27,7 @@ void Embed(Net& net, const std::vector<EpisodeData>& eps, const std::vector<Wind
 LatentPoints EmbedPlans(const std::string& model_dir, const std::string& play_path, int windows, uint64_t seed,
                         const std::string& expert_path) {
   torch::NoGradGuard no_grad;
-  Net net = LoadModel(model_dir);
+  Net net = LoadNet(model_dir);
   if (net->spec().method() != Method::kLmp) Fail(model_dir, "the latent plan space needs a Play-LMP model (method lmp)");
   if (net->spec().obs != ObsKind::kState) Fail(model_dir, "latent embedding is implemented for state models");
   LatentPoints out;

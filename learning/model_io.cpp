@@ -120,7 +120,7 @@ NetSpec SpecFromJson(const std::string& text, const std::string& where, int* tas
   return s;
 }
 
-void SaveModel(const std::string& dir, Net& net, int task) {
+void SaveNet(const std::string& dir, Net& net, int task) {
   const std::vector<char> bytes = PickleTensors(net->NamedTensors());
   Hasher h;
   h.Bytes(bytes.data(), bytes.size());
@@ -128,7 +128,7 @@ void SaveModel(const std::string& dir, Net& net, int task) {
   WriteFileAtomic(dir + "/model.json", SpecJson(net->spec(), task, HexDigest(h.Digest())));
 }
 
-Net LoadModel(const std::string& dir, int* task) {
+Net LoadNet(const std::string& dir, int* task) {
   const std::string jp = dir + "/model.json", mp = dir + "/model.pt";
   std::string want;
   // Size and depth capped, sealed (content_hash), then validated.

@@ -27,9 +27,9 @@ std::string SpecJson(const NetSpec& spec, int task, const std::string& model_has
 NetSpec SpecFromJson(const std::string& text, const std::string& where, int* task, std::string* model_hash);
 
 // Writes model.pt and model.json into `dir` (atomically, model.pt first).
-void SaveModel(const std::string& dir, Net& net, int task);
-// Reads a directory written by SaveModel; one-line pg::Error on a missing, truncated or altered file.
-Net LoadModel(const std::string& dir, int* task = nullptr);
+void SaveNet(const std::string& dir, Net& net, int task);
+// Reads a directory written by SaveNet; one-line pg::Error on a missing, truncated or altered file.
+Net LoadNet(const std::string& dir, int* task = nullptr);
 
 std::vector<char> ReadBytes(const std::string& path);
 

@@ -173,14 +173,14 @@ std::unique_ptr<rollout::PolicyFactory> LoadPolicies(const std::string& dir, con
   std::map<int, Net> nets;
   if (fs::exists(dir + "/model.json")) {
     int task = -1;
-    Net n = LoadModel(dir, &task);
+    Net n = LoadNet(dir, &task);
     nets.emplace(n->spec().method() == Method::kBc ? task : -1, n);
   } else {
     for (int t = 0; t < kNumTasks; ++t) {
       const std::string d = dir + "/" + TaskNames()[t];
       if (!fs::exists(d + "/model.json")) continue;
       int task = -1;
-      Net n = LoadModel(d, &task);
+      Net n = LoadNet(d, &task);
       if (n->spec().method() != Method::kBc || task != t) Fail(d + "/model.json", "not the bc model of " + TaskNames()[t]);
       nets.emplace(t, n);
     }

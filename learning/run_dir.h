@@ -1,6 +1,6 @@
 // Reading a pg-train run directory as something to evaluate: what it is (its sealed config.json:
 // method, observation kind, image size, training seed) and its policies (LoadPolicies). eval/
-// does not link learning/: a program that does hands this reader to eval::LoadModel as an
+// does not link learning/: a program that does hands this reader to eval::LoadAgent as an
 // argument (apps/pg_eval.cpp, the Python module).
 #pragma once
 

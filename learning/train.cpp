@@ -219,7 +219,7 @@ void TrainOne(const Job& job, const AnyConfig& config, ObsKind obs, const TrainD
               const std::vector<EpisodeData>& train, const std::vector<EpisodeData>& val, int64_t steps,
               int64_t checkpoint_every, bool quiet, const TrainOptions& opts) {
   if (fs::exists(job.dir + "/model.pt") && fs::exists(job.dir + "/model.json")) {
-    LoadModel(job.dir);  // finished earlier: check it is intact
+    LoadNet(job.dir);  // finished earlier: check it is intact
     return;
   }
   fs::create_directories(job.dir);
@@ -282,7 +282,7 @@ void TrainOne(const Job& job, const AnyConfig& config, ObsKind obs, const TrainD
     if (sr > best) {
       best = sr;
       fs::create_directories(job.dir + "/best");
-      SaveModel(job.dir + "/best", net, job.task);
+      SaveNet(job.dir + "/best", net, job.task);
       nlohmann::ordered_json j;
       j["step"] = step;
       j["val_success"] = sr;
@@ -345,11 +345,11 @@ void TrainOne(const Job& job, const AnyConfig& config, ObsKind obs, const TrainD
   if (validating && fs::exists(job.dir + "/best/model.pt")) {
     // The best validated weights are the run's model; the last ones stay beside them.
     fs::create_directories(job.dir + "/last");
-    SaveModel(job.dir + "/last", net, job.task);
-    Net b = LoadModel(job.dir + "/best");
-    SaveModel(job.dir, b, job.task);
+    SaveNet(job.dir + "/last", net, job.task);
+    Net b = LoadNet(job.dir + "/best");
+    SaveNet(job.dir, b, job.task);
   } else {
-    SaveModel(job.dir, net, job.task);
+    SaveNet(job.dir, net, job.task);
   }
 }
 

@@ -18,12 +18,12 @@ py::list Evaluate(const py::object& policy, const std::string& tasks_file, const
   if (levels.empty()) throw py::value_error("evaluate: give at least one perturbation level");
   for (double l : levels)
     if (!(l >= 0 && l <= 1)) throw py::value_error("evaluate: perturbation levels must be in [0, 1] m");
-  eval::LoadedModel m;
+  eval::Agent m;
   if (py::isinstance<py::str>(policy)) {
-    m = eval::LoadModel(policy.cast<std::string>());  // builtin:replay, builtin:random
+    m = eval::LoadAgent(policy.cast<std::string>());  // builtin:replay, builtin:random
   } else {
     if (IsTrainedPolicy(policy)) {
-      m = eval::TrainedModel(PolicyDir(policy), py::str(policy.attr("name")).cast<std::string>(), "state", 0, 0,
+      m = eval::TrainedAgent(PolicyDir(policy), py::str(policy.attr("name")).cast<std::string>(), "state", 0, 0,
                              AnyFactory(policy));
     } else {
       m.factory = AnyFactory(policy);

@@ -258,23 +258,23 @@ TEST_CASE("pg-eval on a full disk: exit 2, and the directory still holds the pre
 #include "eval/models.h"
 #include "rollout/agents.h"
 
-TEST_CASE("eval::LoadModel reads a model directory only through the loader it is given", "[eval][models]") {
+TEST_CASE("eval::LoadAgent reads a model directory only through the loader it is given", "[eval][models]") {
   test::TempDir d;
   // Built-ins need no loader.
-  CHECK(eval::LoadModel("builtin:random").info.method == "random");
-  CHECK(eval::LoadModel("builtin:replay").factory == nullptr);
-  CHECK_THROWS_WITH(eval::LoadModel("builtin:walk"), Catch::Contains("unknown built-in"));
+  CHECK(eval::LoadAgent("builtin:random").info.method == "random");
+  CHECK(eval::LoadAgent("builtin:replay").factory == nullptr);
+  CHECK_THROWS_WITH(eval::LoadAgent("builtin:walk"), Catch::Contains("unknown built-in"));
   // A directory without a loader is refused, naming it.
-  CHECK_THROWS_WITH(eval::LoadModel(d.path.string()), Catch::StartsWith(d.path.string()) && Catch::Contains("cannot load trained"));
-  CHECK_THROWS_WITH(eval::LoadModel((d.path / "missing").string()), Catch::Contains("not a model directory"));
+  CHECK_THROWS_WITH(eval::LoadAgent(d.path.string()), Catch::StartsWith(d.path.string()) && Catch::Contains("cannot load trained"));
+  CHECK_THROWS_WITH(eval::LoadAgent((d.path / "missing").string()), Catch::Contains("not a model directory"));
   // With one, the loader's model is what is evaluated; TrainedModel derives the labels.
   int calls = 0;
-  const eval::TrainedModelLoader loader = [&](const std::string& dir) {
+  const eval::AgentLoader loader = [&](const std::string& dir) {
     ++calls;
-    return eval::TrainedModel(dir, "gcbc", "state", 0, 7,
+    return eval::TrainedAgent(dir, "gcbc", "state", 0, 7,
                               std::make_shared<rollout::FunctionFactory>([] { return std::make_unique<rollout::RandomPolicy>(); }));
   };
-  const eval::LoadedModel m = eval::LoadModel(d.path.string(), loader);
+  const eval::Agent m = eval::LoadAgent(d.path.string(), loader);
   CHECK(calls == 1);
   CHECK(m.info.dir == d.path.string());
   CHECK(m.info.label == "Play-GCBC");
@@ -282,5 +282,5 @@ TEST_CASE("eval::LoadModel reads a model directory only through the loader it is
   CHECK(m.info.goal_conditioned);
   CHECK(m.info.train_seed == 7);
   CHECK(m.factory != nullptr);
-  CHECK(eval::TrainedModel("x", "mtbc", "state", 0, 0, nullptr).info.labels == "labeled");
+  CHECK(eval::TrainedAgent("x", "mtbc", "state", 0, 0, nullptr).info.labels == "labeled");
 }

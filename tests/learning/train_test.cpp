@@ -118,8 +118,8 @@ TEST_CASE("Same seed -> identical weights, another seed -> different, and save -
   Rng init(3);
   net->Init(init);
   test::TempDir out;
-  SaveModel(out.path.string(), net, -1);
-  Net back = LoadModel(out.path.string());
+  SaveNet(out.path.string(), net, -1);
+  Net back = LoadNet(out.path.string());
   const WindowSampler ws({120}, 12, 12);
   Rng r(4);
   std::vector<Window> w = {ws.Draw(r, 12), ws.Draw(r, 12)};
@@ -169,7 +169,7 @@ TEST_CASE("ema: training is unchanged, the saved weights are the average") {
   CHECK(losses(plain) == losses(avg));
   // ... the saved model is not, and it acts.
   CHECK(test::ReadBytes(plain + "/model.pt") != test::ReadBytes(avg + "/model.pt"));
-  CHECK_NOTHROW(LoadModel(avg));
+  CHECK_NOTHROW(LoadNet(avg));
 }
 
 TEST_CASE("rest_goal_keep: redraws play windows whose goal finds the arm moving; BC is untouched") {
@@ -312,7 +312,7 @@ TEST_CASE("Action chunks: k steps' labels are learned, a chunk is executed open 
 TEST_CASE("Python (Debian python3-torch) computes the same action distribution as C++") {
   Data& d = Shared();
   const Run r = TrainTiny(d.dir.path, "py_lmp", Method::kLmp, d.play, 20);
-  Net net = LoadModel(r.dir);
+  Net net = LoadNet(r.dir);
   torch::NoGradGuard ng;
   std::vector<float> s(kStateDim, 0.1f), g(kStateDim, -0.2f);
   s[0] = 0.05f, g[0] = 0.3f, s[19] = 1.0f;
