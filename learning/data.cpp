@@ -123,24 +123,6 @@ TrainData LoadTrainData(const std::string& path, Method method, ObsKind obs, int
 int FeatureDim(const CommonConfig& c) { return c.rot_features == 2 ? 34 : c.rot_features ? 28 : kStateDim; }
 int ProprioDim(const CommonConfig& c) { return c.rot_features ? 11 : kProprioDim; }
 
-bool SceneChanges(const float* a, const float* b) {
-  CommonConfig rc;
-  rc.rot_features = 1;
-  float fa[32], fb[32];
-  Featurize(a, rc, fa);
-  Featurize(b, rc, fb);
-  double d2 = 0;
-  for (int k = 11; k < 14; ++k) d2 += (fa[k] - fb[k]) * (fa[k] - fb[k]);
-  if (d2 > 0.02 * 0.02) return true;
-  for (int k = 14; k < 20; ++k)
-    if (std::fabs(fa[k] - fb[k]) > 0.3f) return true;
-  for (int k = 20; k < 22; ++k)
-    if (std::fabs(fa[k] - fb[k]) > 0.1f) return true;
-  for (int k = 25; k < 28; ++k)
-    if (std::fabs(fa[k] - fb[k]) > 0.5f) return true;
-  return false;
-}
-
 namespace {
 // SceneChanges on rot_features-1 features.
 bool FeatureSceneChanges(const float* fa, const float* fb) {
@@ -156,6 +138,15 @@ bool FeatureSceneChanges(const float* fa, const float* fb) {
   return false;
 }
 }  // namespace
+
+bool SceneChanges(const float* a, const float* b) {
+  CommonConfig rc;
+  rc.rot_features = 1;
+  float fa[32], fb[32];
+  Featurize(a, rc, fa);
+  Featurize(b, rc, fb);
+  return FeatureSceneChanges(fa, fb);
+}
 
 EventEnds ComputeEventEnds(const std::vector<EpisodeData>& eps, int stable, int max_steps) {
   CommonConfig rc;
