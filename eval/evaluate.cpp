@@ -44,13 +44,26 @@ rollout::EpisodeSpec MakeSpec(const TaskInstance& inst, const AgentInfo& m, doub
   return spec;
 }
 
+void Validate(const EvalOptions& o) {
+  if (o.shards < 1 || o.shard < 0 || o.shard >= o.shards)
+    Fail("shard", std::to_string(o.shard) + " of " + std::to_string(o.shards) + " shards: must be K of N with 0 <= K < N");
+  if (o.horizon < 1) Fail("horizon", "must be at least 1, got " + std::to_string(o.horizon));
+  if (o.threads < 1) Fail("threads", "must be at least 1, got " + std::to_string(o.threads));
+  if (o.levels.empty()) Fail("levels", "no perturbation level");
+  for (size_t i = 0; i < o.levels.size(); ++i) {
+    if (!std::isfinite(o.levels[i]) || o.levels[i] < 0 || o.levels[i] > 1)
+      Fail("levels", "each level must be a finite distance in [0, 1] m");
+    for (size_t k = 0; k < i; ++k)
+      if (o.levels[i] == o.levels[k]) Fail("levels", "a level is given twice (levels must be distinct)");
+  }
+}
+
 std::vector<RolloutRecord> RunEvaluation(const std::shared_ptr<const scene::Model>& model,
                                          const std::vector<Agent>& models,
                                          const std::vector<TaskInstance>& instances, const EvalOptions& o,
                                          const std::function<void(int64_t, int64_t)>& progress,
                                          const CameraFactory& make_camera) {
-  if (o.shards < 1 || o.shard < 0 || o.shard >= o.shards) Fail("--shard", "must be K/N with 0 <= K < N");
-  if (o.horizon < 1) Fail("--horizon", "must be at least 1");
+  Validate(o);
   const std::vector<Job> all = MakeJobs(o.levels.size(), models.size(), instances.size());
   std::vector<int64_t> mine;
   for (size_t j = 0; j < all.size(); ++j)

@@ -61,6 +61,10 @@ rollout::EpisodeSpec MakeSpec(const TaskInstance& inst, const AgentInfo& m, doub
 // A camera of the given image size for pixel models (render::EnvCamera).
 using CameraFactory = std::function<std::unique_ptr<rollout::ImageSource>(int size)>;
 
+// Throws pg::Error naming the option ("horizon: must be at least 1, got 0") for a value out of
+// range; RunEvaluation calls it first (the apps check their flags before, naming the flags).
+void Validate(const EvalOptions& o);
+
 // Runs this shard's jobs; records in job order, bit-identical for every thread count.
 // `camera_size` > 0 gives every Env a camera (pixel models). `progress(done, total)`.
 std::vector<RolloutRecord> RunEvaluation(const std::shared_ptr<const scene::Model>& model,

@@ -284,3 +284,21 @@ TEST_CASE("eval::LoadAgent reads a model directory only through the loader it is
   CHECK(m.factory != nullptr);
   CHECK(eval::TrainedAgent("x", "mtbc", "state", 0, 0, nullptr).info.labels == "labeled");
 }
+
+TEST_CASE("eval::Validate names the option that is out of range", "[eval][options]") {
+  eval::EvalOptions o;
+  CHECK_NOTHROW(eval::Validate(o));
+  auto bad = [](auto change) {
+    eval::EvalOptions x;
+    change(x);
+    return x;
+  };
+  CHECK_THROWS_WITH(eval::Validate(bad([](auto& x) { x.horizon = 0; })), Catch::StartsWith("horizon:"));
+  CHECK_THROWS_WITH(eval::Validate(bad([](auto& x) { x.threads = 0; })), Catch::StartsWith("threads:"));
+  CHECK_THROWS_WITH(eval::Validate(bad([](auto& x) { x.shard = 2, x.shards = 2; })), Catch::StartsWith("shard:"));
+  CHECK_THROWS_WITH(eval::Validate(bad([](auto& x) { x.levels = {}; })), Catch::StartsWith("levels:"));
+  CHECK_THROWS_WITH(eval::Validate(bad([](auto& x) { x.levels = {0.1, 0.1}; })), Catch::Contains("twice"));
+  CHECK_THROWS_WITH(eval::Validate(bad([](auto& x) { x.levels = {std::nan("")}; })), Catch::Contains("finite"));
+  // RunEvaluation refuses them before any rollout (no model, no instance needed to get there).
+  CHECK_THROWS_WITH(eval::RunEvaluation(nullptr, {}, {}, bad([](auto& x) { x.horizon = 0; })), Catch::StartsWith("horizon:"));
+}
