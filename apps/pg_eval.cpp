@@ -5,8 +5,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <map>
 #include <memory>
 #include <set>
 #include <sstream>
@@ -18,19 +16,12 @@
 #include "core/error.h"
 #include "core/dir_lock.h"
 #include "core/hash.h"
-#include "core/json_file.h"
 #include "learning/data.h"
 #include "eval/evaluate.h"
 #include "eval/outputs.h"
 #include "eval/videos.h"
-#include "render/env_camera.h"
-#include "rollout/parallel.h"
-#include "rollout/agents.h"
-#include "rollout/seeds.h"
-
-#include <nlohmann/json.hpp>
-
 #include "learning/run_dir.h"
+#include "render/env_camera.h"
 
 namespace fs = std::filesystem;
 
