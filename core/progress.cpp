@@ -1,5 +1,6 @@
 #include "core/progress.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <unistd.h>
 
@@ -26,7 +27,7 @@ void Progress::Print(int64_t done, const std::string& detail) {
   const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
   const double rate = el > 0 ? static_cast<double>(done - start_) / el : 0;
   const double eta = rate > 0 ? static_cast<double>(total_ - done) / rate : 0;
-  const double frac = total_ > 0 ? static_cast<double>(done) / static_cast<double>(total_) : 1;
+  const double frac = total_ > 0 ? std::min(1.0, std::max(0.0, static_cast<double>(done) / static_cast<double>(total_))) : 1;
   const int eta_s = static_cast<int>(eta + 0.5);
   char etab[32];
   std::snprintf(etab, sizeof etab, "%dm%02ds", eta_s / 60, eta_s % 60);
@@ -37,6 +38,7 @@ void Progress::Print(int64_t done, const std::string& detail) {
                  std::string(w - fill, '.').c_str(), 100 * frac, rate, unit_, etab, tail.c_str());
   } else {
     printed_ = true;
+    last_printed_ = done;
     std::fprintf(stderr, "%s: %lld/%lld %s (%.0f%%), %.1f %s/s, ETA %s%s\n", label_.c_str(), static_cast<long long>(done),
                  static_cast<long long>(total_), unit_, 100 * frac, rate, unit_, etab, tail.c_str());
   }
@@ -50,7 +52,7 @@ void Progress::Finish() {
   finished_ = true;
   if (tty_) {
     std::fprintf(stderr, "\n");
-  } else if (printed_) {
+  } else if (printed_ && last_printed_ != total_) {
     Print(total_, last_detail_);
   }
 }

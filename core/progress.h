@@ -30,6 +30,7 @@ class Progress {
   std::chrono::steady_clock::time_point t0_, last_;
   bool finished_ = false, printed_ = false;
   std::string last_detail_;
+  int64_t last_printed_ = -1;
   std::mutex mu_;
 };
 

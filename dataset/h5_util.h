@@ -66,8 +66,14 @@ inline std::string JsonProblem(const std::string& s) {
   } catch (const Error&) {
     return "invalid JSON (nested too deeply)";
   }
+  // Syntax only, as the dataset format has always checked it: nlohmann also insists on valid
+  // UTF-8, which a scene file name written byte for byte (e.g. Latin-1) need not be, and files
+  // holding such a name must stay readable. Bytes >= 0x80 are therefore checked as letters.
+  std::string ascii = s;
+  for (char& ch : ascii)
+    if (static_cast<unsigned char>(ch) >= 0x80) ch = 'x';
   try {
-    const auto parsed = nlohmann::json::parse(s);
+    const auto parsed = nlohmann::json::parse(ascii);
     (void)parsed;
   } catch (const nlohmann::json::exception& e) {
     std::string what = e.what();  // "[json.exception.parse_error.101] parse error at line 1, column 7: ..."

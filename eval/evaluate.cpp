@@ -98,13 +98,12 @@ std::vector<RolloutRecord> RunEvaluation(const std::shared_ptr<const scene::Mode
       factory_of[k] = static_cast<int>(ps.factories.size());
       ps.factories.push_back(models[k].factory.get());
     }
-  std::vector<rollout::EpisodeSpec> specs;
-  specs.reserve(mine.size());
-  for (const int64_t j : mine) {
-    const Job& job = all[j];
-    specs.push_back(MakeSpec(instances[job.instance], models[job.model].info, o.levels[job.level], o));
-    ps.of.push_back(factory_of[job.model]);
-  }
+  for (const int64_t j : mine) ps.of.push_back(factory_of[all[j].model]);
+  // Specs are made on the workers: with pixel models each holds a goal image.
+  const auto spec_of = [&](int64_t k) {
+    const Job& job = all[mine[k]];
+    return MakeSpec(instances[job.instance], models[job.model].info, o.levels[job.level], o);
+  };
   ps.make = [&](int64_t k) -> std::unique_ptr<rollout::Policy> {
     return std::make_unique<rollout::ReplayPolicy>(instances[all[mine[k]].instance].demo_actions);
   };
@@ -115,7 +114,8 @@ std::vector<RolloutRecord> RunEvaluation(const std::shared_ptr<const scene::Mode
     ro.camera = [&] { return make_camera(camera); };
   }
   if (progress) ro.on_result = [&](int64_t done, const rollout::EpisodeResult&) { progress(done, static_cast<int64_t>(mine.size())); };
-  const std::vector<rollout::EpisodeResult> results = rollout::RunEpisodes(model, ps, specs, ro);
+  const std::vector<rollout::EpisodeResult> results =
+      rollout::RunEpisodes(model, ps, static_cast<int64_t>(mine.size()), spec_of, ro);
   std::vector<RolloutRecord> out;
   out.reserve(mine.size());
   for (size_t k = 0; k < mine.size(); ++k) {

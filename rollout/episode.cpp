@@ -1,5 +1,7 @@
 #include "rollout/episode.h"
 
+#include <algorithm>
+
 #include "core/error.h"
 #include "rollout/agents.h"
 #include "rollout/parallel.h"
@@ -91,20 +93,26 @@ std::vector<EpisodeResult> RunEpisodes(std::shared_ptr<const scene::Model> model
 
 std::vector<EpisodeResult> RunEpisodes(std::shared_ptr<const scene::Model> model, const PolicySet& policies,
                                        const std::vector<EpisodeSpec>& specs, const RunOptions& opt) {
-  if (policies.of.size() != specs.size()) Fail("RunEpisodes", "PolicySet::of needs one entry per spec");
-  for (size_t i = 0; i < specs.size(); ++i) {
-    const int k = policies.of[i];
+  return RunEpisodes(std::move(model), policies, static_cast<int64_t>(specs.size()),
+                     [&specs](int64_t i) { return specs[static_cast<size_t>(i)]; }, opt);
+}
+
+std::vector<EpisodeResult> RunEpisodes(std::shared_ptr<const scene::Model> model, const PolicySet& policies, int64_t n,
+                                       const std::function<EpisodeSpec(int64_t i)>& spec_of, const RunOptions& opt) {
+  if (static_cast<int64_t>(policies.of.size()) != n) Fail("RunEpisodes", "PolicySet::of needs one entry per episode");
+  for (int64_t i = 0; i < n; ++i) {
+    const int k = policies.of[static_cast<size_t>(i)];
     if (k >= static_cast<int>(policies.factories.size()) || (k >= 0 && !policies.factories[k]) || (k < 0 && !policies.make))
-      Fail(specs[i].name, "no policy for this episode (PolicySet)");
+      Fail("RunEpisodes", "episode " + std::to_string(i) + ": no policy for it (PolicySet)");
   }
   struct Worker {
     std::unique_ptr<Env> env;
     std::vector<std::unique_ptr<Policy>> policies;  // per factory
   };
   std::vector<EpisodeResult> out;
-  out.reserve(specs.size());
+  out.reserve(static_cast<size_t>(std::max<int64_t>(0, n)));
   OrderedParallel(
-      static_cast<int64_t>(specs.size()), opt.threads, static_cast<int64_t>(specs.size()),
+      n, opt.threads, n,
       [&] {
         Worker w;
         w.env = std::make_unique<Env>(model, opt.camera ? opt.camera() : nullptr);
@@ -112,10 +120,11 @@ std::vector<EpisodeResult> RunEpisodes(std::shared_ptr<const scene::Model> model
         return w;
       },
       [&](Worker& w, int64_t i, const std::atomic<bool>&) {
+        const EpisodeSpec spec = spec_of(i);
         const int k = policies.of[static_cast<size_t>(i)];
-        if (k >= 0) return RunEpisode(w.env.get(), w.policies[static_cast<size_t>(k)].get(), specs[i]);
+        if (k >= 0) return RunEpisode(w.env.get(), w.policies[static_cast<size_t>(k)].get(), spec);
         const std::unique_ptr<Policy> own = policies.make(i);
-        return RunEpisode(w.env.get(), own.get(), specs[i]);
+        return RunEpisode(w.env.get(), own.get(), spec);
       },
       [&](int64_t i, EpisodeResult&& r) {
         out.push_back(std::move(r));

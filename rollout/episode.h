@@ -81,5 +81,9 @@ struct PolicySet {
 };
 std::vector<EpisodeResult> RunEpisodes(std::shared_ptr<const scene::Model> model, const PolicySet& policies,
                                        const std::vector<EpisodeSpec>& specs, const RunOptions& opt);
+// The same for n episodes whose specs are made on the workers by spec_of(i) (an evaluation's
+// specs hold goal images: they are not all kept in memory at once).
+std::vector<EpisodeResult> RunEpisodes(std::shared_ptr<const scene::Model> model, const PolicySet& policies, int64_t n,
+                                       const std::function<EpisodeSpec(int64_t i)>& spec_of, const RunOptions& opt);
 
 }  // namespace pg::rollout

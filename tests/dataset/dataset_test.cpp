@@ -377,12 +377,26 @@ TEST_CASE("the writer refuses invalid episodes and leaves no file", "[dataset][d
   auto info = test::SyntheticInfo();
   info.env_json = "{\"env_name\": \"Playground\"";
   CHECK_THROWS_WITH(dataset::WriteDataset(path, info, {e}, {}), Catch::Contains("env_args: invalid JSON"));
+  info.env_json = "{\"env_name\": \"Playground\", \"x\": [1, 2}";
+  CHECK_THROWS_WITH(dataset::WriteDataset(path, info, {e}, {}), Catch::Contains("env_args: invalid JSON"));
+  info = test::SyntheticInfo();
+  info.config_json = "{\"scene\": \"szene_\xe4.scene\"}";  // a Latin-1 file name, stored byte for byte
+  info.config_json += "x";  // ... and trailing garbage: refused
+  CHECK_THROWS_WITH(dataset::WriteDataset(path, info, {e}, {}), Catch::Contains("config: invalid JSON"));
   info = test::SyntheticInfo("teleop");
   CHECK_THROWS_WITH(dataset::WriteDataset(path, info, {e}, {}), Catch::Contains("kind: 'teleop' is not one of"));
   info = test::SyntheticInfo();
   info.obs_names.pop_back();
   CHECK_THROWS_WITH(dataset::WriteDataset(path, info, {e}, {}), Catch::Contains("obs_names: expected 19 names, got 18"));
   CHECK(fs::is_empty(dir.path));
+  // The check is JSON syntax only: a config naming a Latin-1 scene file (not UTF-8) is written
+  // and read back.
+  info = test::SyntheticInfo();
+  info.config_json = "{\"scene\": \"szene_\xe4.scene\"}";
+  const std::string latin = (dir.path / "latin.h5").string();
+  REQUIRE_NOTHROW(dataset::WriteDataset(latin, info, {e}, {}));
+  CHECK(dataset::DatasetReader(latin).info().config_json == info.config_json);
+  fs::remove(latin);
 }
 
 TEST_CASE("an unfinished writer leaves nothing behind", "[dataset][dataset]") {
