@@ -76,6 +76,9 @@ void CommonFields(CommonConfig& c, std::vector<Field>& f) {
   I("event_stable", c.event_stable, 1, 1000);
   I("event_max", c.event_max, 2, 100000);
   D("rest_goal_keep", c.rest_goal_keep, 0.0, 1.0);
+  D("object_swap", c.object_swap, 0.0, 1.0);
+  I("object_swap_margin", c.object_swap_margin, 0, 100000);
+  D("object_swap_near", c.object_swap_near, 0.0, 10.0);
   I("cosine", c.cosine, 0, 1);
   D("lr_final", c.lr_final, 0.0, 1.0);
   I("policy_mlp", c.policy_mlp, 0, 1);

@@ -61,6 +61,16 @@ struct CommonConfig {
   // again), so that more goals are states the arm comes to rest in, as every evaluation goal (a
   // demo's last state) is. Uses only the recorded poses, no labels. 1 = uniform over windows.
   double rest_goal_keep = 1.0;
+  // Play samples (lmp, gcbc): invariance to the objects a window does not touch. Each object
+  // (the block; the door; the drawer; button i with lamp i) that holds still from the window's
+  // start to object_swap_margin steps after its goal (the block also farther than
+  // object_swap_near m from the end effector over that span) is, with probability object_swap,
+  // given in every frame of the sample (state, goal, plan recognition) the values it has at a
+  // uniformly drawn step of the training data. Play scenes never repeat, so without it a policy
+  // can key its behaviour on where the untouched objects happen to be. 0 = off.
+  double object_swap = 0.0;
+  int object_swap_margin = 30;
+  double object_swap_near = 0.08;
   // Learning rate: cosine decay from lr to lr_final over the run's steps when cosine = 1.
   int cosine = 1;
   double lr_final = 1e-5;

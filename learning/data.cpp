@@ -195,6 +195,65 @@ void RotColumns(double r, double p, double y, float* out) {
 }
 }  // namespace
 
+ObjectSwapIndex BuildObjectSwapIndex(const std::vector<EpisodeData>& eps) {
+  ObjectSwapIndex x;
+  for (const auto& e : eps) {
+    std::vector<float> r(static_cast<size_t>(e.n * 6));
+    for (int64_t t = 0; t < e.n; ++t) {
+      const float* s = &e.state[t * kStateDim];
+      RotColumns(s[11], s[12], s[13], &r[t * 6]);
+    }
+    x.block_rot.push_back(std::move(r));
+    x.steps += e.n;
+  }
+  return x;
+}
+
+StateOverrides DrawObjectSwap(const std::vector<EpisodeData>& eps, const ObjectSwapIndex& index, const Window& w,
+                              const CommonConfig& c, Rng& rng) {
+  StateOverrides out;
+  const EpisodeData& e = eps[static_cast<size_t>(w.episode)];
+  const int64_t a = w.start, b = std::min<int64_t>(e.n - 1, w.start + w.length - 1 + c.object_swap_margin);
+  const float* s0 = &e.state[a * kStateDim];
+  const float* r0 = &index.block_rot[static_cast<size_t>(w.episode)][a * 6];
+  bool still[6] = {true, true, true, true, true, true};  // block, door, drawer, buttons 0-2
+  const double near2 = c.object_swap_near * c.object_swap_near;
+  for (int64_t t = a; t <= b; ++t) {
+    const float* s = &e.state[t * kStateDim];
+    if (still[0]) {
+      double d2 = 0, n2 = 0;
+      for (int k = 0; k < 3; ++k) {
+        d2 += (s[8 + k] - s0[8 + k]) * (s[8 + k] - s0[8 + k]);
+        n2 += (s[8 + k] - s[k]) * (s[8 + k] - s[k]);
+      }
+      const float* r = &index.block_rot[static_cast<size_t>(w.episode)][t * 6];
+      bool turned = false;
+      for (int k = 0; k < 6; ++k) turned = turned || std::fabs(r[k] - r0[k]) > 0.1f;
+      if (d2 > 0.01 * 0.01 || n2 < near2 || turned) still[0] = false;
+    }
+    if (std::fabs(s[14] - s0[14]) > 0.02f) still[1] = false;
+    if (std::fabs(s[15] - s0[15]) > 0.02f) still[2] = false;
+    for (int i = 0; i < 3; ++i)
+      if (std::fabs(s[16 + i] - s0[16 + i]) > 0.1f || s[19 + i] != s0[19 + i]) still[3 + i] = false;
+  }
+  for (int g = 0; g < 6; ++g) {
+    if (!still[g] || rng.Uniform(0.0, 1.0) >= c.object_swap) continue;
+    uint64_t r = rng.Below(static_cast<uint64_t>(index.steps));
+    size_t ep = 0;
+    while (r >= static_cast<uint64_t>(eps[ep].n)) r -= static_cast<uint64_t>(eps[ep++].n);
+    const float* d = &eps[ep].state[static_cast<int64_t>(r) * kStateDim];
+    if (g == 0) {
+      for (int k = 8; k < 14; ++k) out.emplace_back(k, d[k]);
+    } else if (g <= 2) {
+      out.emplace_back(13 + g, d[13 + g]);
+    } else {
+      out.emplace_back(13 + g, d[13 + g]);
+      out.emplace_back(16 + g, d[16 + g]);
+    }
+  }
+  return out;
+}
+
 void Featurize(const float* s, const CommonConfig& c, float* out) {
   if (!c.rot_features) {
     std::copy(s, s + kStateDim, out);

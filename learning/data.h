@@ -116,6 +116,23 @@ class WindowSampler {
   int64_t max_len_ = 0;
 };
 
+// Object swaps (CommonConfig::object_swap). The objects of the 22-d state: the block (values
+// 8-13), the door (14), the drawer (15), button i with lamp i (16 + i, 19 + i).
+struct ObjectSwapIndex {
+  std::vector<std::vector<float>> block_rot;  // [episode][t * 6]: the block's rotation columns
+  int64_t steps = 0;                          // all steps of all episodes (the donors)
+};
+ObjectSwapIndex BuildObjectSwapIndex(const std::vector<EpisodeData>& eps);
+// One sample's replacements (state index, value), applied to every frame of the window `w`:
+// each object that holds still over [w.start, min(goal + c.object_swap_margin, end)] (the block:
+// within 1 cm and 0.1 of a rotation-matrix entry of its start values, and never within
+// c.object_swap_near of the end effector; door, drawer: 0.02 of the travel; a button 0.1 and its
+// lamp unchanged) is, with probability c.object_swap, given the values of a uniformly drawn step.
+// Draws from rng only for the still objects (one uniform each, and a donor step when swapped).
+using StateOverrides = std::vector<std::pair<int, float>>;
+StateOverrides DrawObjectSwap(const std::vector<EpisodeData>& eps, const ObjectSwapIndex& index, const Window& w,
+                              const CommonConfig& c, Rng& rng);
+
 // Mean and standard deviation of the episode lengths in seconds (30 Hz): for choosing kappa.
 void LengthStats(const std::vector<EpisodeData>& eps, double* mean_s, double* std_s);
 

@@ -287,7 +287,8 @@ void DenormalizeAction(const double* x, const float* state, const CommonConfig& 
 namespace {
 // Learner features of the listed steps of windows: [B, n_i, F] (every window the same count).
 torch::Tensor Gather(const std::vector<EpisodeData>& eps, const std::vector<Window>& ws,
-                     const std::vector<std::vector<int>>& offsets, const CommonConfig& c, torch::Tensor* images) {
+                     const std::vector<std::vector<int>>& offsets, const CommonConfig& c, torch::Tensor* images,
+                     const std::vector<StateOverrides>* overrides) {
   const int64_t B = static_cast<int64_t>(ws.size()), T = static_cast<int64_t>(offsets.front().size());
   const int F = FeatureDim(c);
   torch::Tensor out = torch::empty({B, T, F});
@@ -300,7 +301,14 @@ torch::Tensor Gather(const std::vector<EpisodeData>& eps, const std::vector<Wind
     const EpisodeData& e = eps[ws[i].episode];
     for (int64_t j = 0; j < T; ++j) {
       const int64_t t = ws[i].start + offsets[i][j];
-      Featurize(&e.state[t * kStateDim], c, o + (i * T + j) * F);
+      if (overrides && !(*overrides)[i].empty()) {
+        float s[kStateDim];
+        std::memcpy(s, &e.state[t * kStateDim], sizeof s);
+        for (const auto& [k, v] : (*overrides)[i]) s[k] = v;
+        Featurize(s, c, o + (i * T + j) * F);
+      } else {
+        Featurize(&e.state[t * kStateDim], c, o + (i * T + j) * F);
+      }
       if (rgb) std::memcpy(images->data_ptr<uint8_t>() + (i * T + j) * img, &e.rgb[t * img], img);
     }
   }
@@ -336,13 +344,13 @@ std::vector<int> RecogOffsets(const NetSpec& spec, int kappa) {
 
 Batch MakeBatch(const std::vector<EpisodeData>& eps, const std::vector<Window>& ws,
                 const std::vector<std::vector<int>>& po, const std::vector<int>& ro, bool with_task,
-                const NetSpec& spec) {
+                const NetSpec& spec, const std::vector<StateOverrides>* overrides) {
   const CommonConfig& c = spec.config.common();
   const int64_t B = static_cast<int64_t>(ws.size()), P = static_cast<int64_t>(po.front().size());
   const int64_t K = c.chunk;
   const bool play = UsesPlay(spec.method());
   Batch b;
-  b.states = Gather(eps, ws, po, c, &b.images);
+  b.states = Gather(eps, ws, po, c, &b.images, overrides);
   torch::Tensor raw = torch::empty({B, P, 1, kStateDim}), acts = torch::empty({B, P, K, kActionDim});
   std::vector<int64_t> tasks(B);
   for (int64_t i = 0; i < B; ++i) {
@@ -364,10 +372,10 @@ Batch MakeBatch(const std::vector<EpisodeData>& eps, const std::vector<Window>& 
   if (UsesPlay(spec.method())) {
     std::vector<std::vector<int>> first(B, std::vector<int>{0}), last(B);
     for (int64_t i = 0; i < B; ++i) last[i] = {ws[i].length - 1};
-    b.start = Gather(eps, ws, first, c, &b.start_images);
-    b.goal = Gather(eps, ws, last, c, &b.goal_images);
+    b.start = Gather(eps, ws, first, c, &b.start_images, overrides);
+    b.goal = Gather(eps, ws, last, c, &b.goal_images, overrides);
   }
-  if (!ro.empty()) b.recog = Gather(eps, ws, std::vector<std::vector<int>>(B, ro), c, &b.recog_images);
+  if (!ro.empty()) b.recog = Gather(eps, ws, std::vector<std::vector<int>>(B, ro), c, &b.recog_images, overrides);
   if (with_task) b.task = torch::from_blob(tasks.data(), {B}, torch::kInt64).clone();
   return b;
 }

@@ -48,7 +48,7 @@ struct Drawn {
 };
 
 Drawn Draw(const std::vector<EpisodeData>& eps, const WindowSampler& ws, Rng& rng, const NetSpec& spec,
-           const EventEnds* ev = nullptr) {
+           const EventEnds* ev = nullptr, const ObjectSwapIndex* swap = nullptr) {
   const CommonConfig& c = spec.config.common();
   const int kappa = ws.DrawKappa(rng);
   std::vector<Window> w(static_cast<size_t>(c.batch));
@@ -101,9 +101,14 @@ Drawn Draw(const std::vector<EpisodeData>& eps, const WindowSampler& ws, Rng& rn
       if (rng.Uniform(0.0, 1.0) < c.static_keep) break;
     }
   }
+  std::vector<StateOverrides> swaps;
+  if (swap) {
+    swaps.resize(w.size());
+    for (size_t i = 0; i < w.size(); ++i) swaps[i] = DrawObjectSwap(eps, *swap, w[i], c, rng);
+  }
   const std::vector<int> ro = RecogOffsets(spec, kappa);
   Drawn d;
-  d.batch = MakeBatch(eps, w, po, ro, spec.method() == Method::kMtbc, spec);
+  d.batch = MakeBatch(eps, w, po, ro, spec.method() == Method::kMtbc, spec, swap ? &swaps : nullptr);
   d.batch.noise = InputNoise(spec, c.batch, static_cast<int64_t>(po.front().size()), rng);
   if (spec.method() == Method::kLmp) d.eps = Noise(rng, c.batch, spec.config.lmp.z_dim);
   return d;
@@ -244,6 +249,8 @@ void TrainOne(const Job& job, const AnyConfig& config, ObsKind obs, const TrainD
     if (c.policy_frames == 0) Fail(job.dir, "config key 'event_goal': needs policy_frames >= 1");
     events = ComputeEventEnds(train, c.event_stable, c.event_max);
   }
+  ObjectSwapIndex swap_index;
+  if (c.object_swap > 0 && UsesPlay(spec.method())) swap_index = BuildObjectSwapIndex(train);
 
   std::vector<Drawn> vb;
   if (!val.empty() && c.val_every > 0) {
@@ -299,7 +306,8 @@ void TrainOne(const Job& job, const AnyConfig& config, ObsKind obs, const TrainD
   double sum_loss = 0, sum_nll = 0, sum_kl = 0;
   net->train();
   while (step < steps) {
-    const Drawn d = Draw(train, sampler, rng, spec, events.steps > 0 ? &events : nullptr);
+    const Drawn d = Draw(train, sampler, rng, spec, events.steps > 0 ? &events : nullptr,
+                         swap_index.steps > 0 ? &swap_index : nullptr);
     opt.lr = LrAt(c, step + 1, steps);
     const Losses L = TrainStep(net, opt, d.batch, d.eps, c.grad_clip);
     ++step;

@@ -214,6 +214,71 @@ TEST_CASE("Event ends: a start's window ends where the next change of the scene 
   CHECK(ev.end[0][59] == -1);
 }
 
+TEST_CASE("Object swaps: only objects that hold still over the window and its margin get a donor's values") {
+  // Episode 0 (40 steps): the arm moves along x far from the block; the drawer opens from step 20
+  // to 29; the door, the block and the buttons hold still. Episode 1 (donors, 10 steps): every
+  // object at other, recognisable values.
+  EpisodeData e0, e1;
+  e0.n = 40;
+  e1.n = 10;
+  e0.state.assign(static_cast<size_t>(e0.n) * kStateDim, 0.0f);
+  e1.state.assign(static_cast<size_t>(e1.n) * kStateDim, 0.0f);
+  for (int64_t t = 0; t < e0.n; ++t) {
+    float* s = &e0.state[t * kStateDim];
+    s[0] = 0.01f * static_cast<float>(t);
+    s[2] = 0.8f;
+    s[8] = -0.3f, s[10] = 0.6f;  // the block, 0.33 m or more from the gripper
+    s[14] = 0.5f;
+    s[15] = t < 20 ? 0.0f : t < 30 ? 0.1f * static_cast<float>(t - 19) : 1.0f;
+  }
+  for (int64_t t = 0; t < e1.n; ++t) {
+    float* s = &e1.state[t * kStateDim];
+    for (int k = 8; k < 11; ++k) s[k] = 0.25f;
+    s[13] = 1.5f, s[14] = 0.9f, s[15] = 0.7f;
+    s[16] = s[17] = s[18] = 0.0f;
+    s[19] = s[20] = s[21] = 1.0f;
+  }
+  const std::vector<EpisodeData> eps = {e0, e1};
+  const ObjectSwapIndex index = BuildObjectSwapIndex(eps);
+  REQUIRE(index.steps == 50);
+  CommonConfig c;
+  c.object_swap = 1.0;
+  c.object_swap_margin = 5;
+  auto keys = [](const StateOverrides& o) {
+    std::set<int> k;
+    for (const auto& [i, v] : o) k.insert(i);
+    return k;
+  };
+  Rng rng(3);
+  // Steps 0-9 (+5): the drawer still holds; the donor is drawn over both episodes.
+  const StateOverrides early = DrawObjectSwap(eps, index, Window{0, 0, 10}, c, rng);
+  CHECK(keys(early) == std::set<int>{8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21});
+  // Steps 10-14: still, but the margin reaches the drawer's opening at step 20: no drawer swap.
+  c.object_swap_margin = 6;
+  CHECK(keys(DrawObjectSwap(eps, index, Window{0, 10, 5}, c, rng)).count(15) == 0);
+  c.object_swap_margin = 5;
+  CHECK(keys(DrawObjectSwap(eps, index, Window{0, 10, 5}, c, rng)).count(15) == 1);
+  // A window over the opening keeps the drawer and swaps the rest.
+  const StateOverrides over = DrawObjectSwap(eps, index, Window{0, 15, 10}, c, rng);
+  CHECK(keys(over).count(15) == 0);
+  CHECK(keys(over).count(14) == 1);
+  // The block within object_swap_near of the gripper is never swapped.
+  c.object_swap_near = 0.5;
+  CHECK(keys(DrawObjectSwap(eps, index, Window{0, 0, 10}, c, rng)).count(8) == 0);
+  c.object_swap_near = 0.08;
+  // Donor values are some step's values of that object (here every step of either episode).
+  for (int i = 0; i < 20; ++i)
+    for (const auto& [k, v] : DrawObjectSwap(eps, index, Window{0, 0, 10}, c, rng)) {
+      bool seen = false;
+      for (const auto& e : eps)
+        for (int64_t t = 0; t < e.n; ++t) seen = seen || e.state[t * kStateDim + k] == v;
+      REQUIRE(seen);
+    }
+  // Probability 0: nothing swapped.
+  c.object_swap = 0.0;
+  CHECK(DrawObjectSwap(eps, index, Window{0, 0, 10}, c, rng).empty());
+}
+
 TEST_CASE("Label lead and the action range: pose labels from H steps later, bins over the data's range") {
   test::TempDir dir;
   const std::string play = (dir.path / "play.h5").string();

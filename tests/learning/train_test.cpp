@@ -185,6 +185,20 @@ TEST_CASE("rest_goal_keep: redraws play windows whose goal finds the arm moving;
   CHECK(model("rest_bc_off", Method::kBc, "") == model("rest_bc_on", Method::kBc, ", \"rest_goal_keep\": 0.1"));
 }
 
+TEST_CASE("object_swap changes what play trains on (gcbc, lmp); 0 changes nothing; BC is untouched") {
+  Data& d = Shared();
+  auto model = [&](const std::string& name, Method m, const std::string& extra) {
+    const std::string bytes = test::ReadBytes(TrainExtra(d, name, m, extra, 30) + "/model.pt");
+    REQUIRE(bytes.size() > 1000);
+    return bytes;
+  };
+  const std::string off = model("swap_off", Method::kGcbc, "");
+  CHECK(off != model("swap_on", Method::kGcbc, ", \"object_swap\": 1.0"));
+  CHECK(off == model("swap_zero", Method::kGcbc, ", \"object_swap\": 0.0"));
+  CHECK(model("swap_lmp_off", Method::kLmp, "") != model("swap_lmp_on", Method::kLmp, ", \"object_swap\": 1.0"));
+  CHECK(model("swap_bc_off", Method::kBc, "") == model("swap_bc_on", Method::kBc, ", \"object_swap\": 1.0"));
+}
+
 TEST_CASE("glue_episodes and event_goal change what play trains on, off they change nothing, LMP refuses event_goal") {
   Data& d = Shared();
   auto model = [&](const std::string& name, Method m, const std::string& extra) {
