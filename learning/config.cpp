@@ -68,6 +68,7 @@ void CommonFields(CommonConfig& c, std::vector<Field>& f) {
   D("adam_eps", c.adam_eps, 1e-12, 1.0);
   D("grad_clip", c.grad_clip, 0.0, 1e6);
   D("ema", c.ema, 0.0, 0.99999);
+  D("weight_decay", c.weight_decay, 0.0, 100.0);
   I("policy_frames", c.policy_frames, 0, 1000);
   D("static_keep", c.static_keep, 0.0, 1.0);
   I("glue_episodes", c.glue_episodes, 0, 1);

@@ -36,6 +36,9 @@ struct CommonConfig {
   // Weights: with ema = d > 0 the model (validated and saved) is the exponential moving average
   // of the weights over the updates (decay d per update); 0 = the last weights.
   double ema = 0.0;
+  // Decoupled weight decay (AdamW: every weight matrix shrinks by lr * weight_decay per update
+  // before the Adam step; biases do not). 0 = plain Adam.
+  double weight_decay = 0.0;
   // Samples: each window trains the policy on policy_frames steps drawn at random inside it (the
   // goal is the window's last step); 0 = on every step of the window (what a recurrent policy
   // needs). Many cheap independent samples per update beat long correlated windows on 2 cores.

@@ -20,10 +20,10 @@ struct Adam {
   // (ema = d * ema + (1 - d) * params), started from the initial weights.
   std::vector<torch::Tensor> ema;
   int64_t t = 0;
-  double lr, b1, b2, eps, ema_decay;
+  double lr, b1, b2, eps, ema_decay, weight_decay;
 
   Adam(Net& net, const CommonConfig& c)
-      : lr(c.lr), b1(c.adam_beta1), b2(c.adam_beta2), eps(c.adam_eps), ema_decay(c.ema) {
+      : lr(c.lr), b1(c.adam_beta1), b2(c.adam_beta2), eps(c.adam_eps), ema_decay(c.ema), weight_decay(c.weight_decay) {
     for (auto& kv : net->named_parameters(true)) {
       names.push_back(kv.key());
       params.push_back(kv.value());
@@ -49,6 +49,8 @@ struct Adam {
     for (size_t i = 0; i < params.size(); ++i) {
       const torch::Tensor& g = params[i].grad();
       if (!g.defined()) continue;
+      // Decoupled weight decay (AdamW) on the weight matrices, not the biases; 0 = plain Adam.
+      if (weight_decay > 0 && params[i].dim() >= 2) params[i].mul_(1.0 - lr * weight_decay);
       m[i].mul_(b1).add_(g, 1.0 - b1);
       v[i].mul_(b2).addcmul_(g, g, 1.0 - b2);
       const torch::Tensor denom = (v[i].sqrt() / std::sqrt(bc2)).add_(eps);

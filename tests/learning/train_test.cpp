@@ -153,6 +153,13 @@ static std::string TrainExtra(Data& d, const std::string& name, Method m, const 
   return m == Method::kBc ? o.out + "/" + TaskNames()[0] : o.out;
 }
 
+// The bytes of model.pt of a TrainExtra run of 30 steps.
+static std::string ModelBytes(Data& d, const std::string& name, Method m, const std::string& extra) {
+  const std::string bytes = test::ReadBytes(TrainExtra(d, name, m, extra, 30) + "/model.pt");
+  REQUIRE(bytes.size() > 1000);  // a model was written where it is read
+  return bytes;
+}
+
 TEST_CASE("ema: training is unchanged, the saved weights are the average") {
   Data& d = Shared();
   const std::string plain = TrainExtra(d, "ema_off", Method::kGcbc, "", 60);
@@ -174,11 +181,7 @@ TEST_CASE("ema: training is unchanged, the saved weights are the average") {
 
 TEST_CASE("rest_goal_keep: redraws play windows whose goal finds the arm moving; BC is untouched") {
   Data& d = Shared();
-  auto model = [&](const std::string& name, Method m, const std::string& extra) {
-    const std::string bytes = test::ReadBytes(TrainExtra(d, name, m, extra, 30) + "/model.pt");
-    REQUIRE(bytes.size() > 1000);  // a model was written where it is read
-    return bytes;
-  };
+  auto model = [&](const std::string& name, Method m, const std::string& extra) { return ModelBytes(d, name, m, extra); };
   const std::string off = model("rest_off", Method::kGcbc, "");
   CHECK(off != model("rest_on", Method::kGcbc, ", \"rest_goal_keep\": 0.1"));
   CHECK(off == model("rest_one", Method::kGcbc, ", \"rest_goal_keep\": 1.0"));
@@ -187,11 +190,7 @@ TEST_CASE("rest_goal_keep: redraws play windows whose goal finds the arm moving;
 
 TEST_CASE("object_swap changes what play trains on (gcbc, lmp); 0 changes nothing; BC is untouched") {
   Data& d = Shared();
-  auto model = [&](const std::string& name, Method m, const std::string& extra) {
-    const std::string bytes = test::ReadBytes(TrainExtra(d, name, m, extra, 30) + "/model.pt");
-    REQUIRE(bytes.size() > 1000);
-    return bytes;
-  };
+  auto model = [&](const std::string& name, Method m, const std::string& extra) { return ModelBytes(d, name, m, extra); };
   const std::string off = model("swap_off", Method::kGcbc, "");
   CHECK(off != model("swap_on", Method::kGcbc, ", \"object_swap\": 1.0"));
   CHECK(off == model("swap_zero", Method::kGcbc, ", \"object_swap\": 0.0"));
@@ -199,13 +198,27 @@ TEST_CASE("object_swap changes what play trains on (gcbc, lmp); 0 changes nothin
   CHECK(model("swap_bc_off", Method::kBc, "") == model("swap_bc_on", Method::kBc, ", \"object_swap\": 1.0"));
 }
 
+TEST_CASE("weight_decay changes the weights of every method; 0 changes nothing") {
+  Data& d = Shared();
+  auto model = [&](const std::string& name, Method m, const std::string& extra) { return ModelBytes(d, name, m, extra); };
+  const std::string off = model("wd_off", Method::kGcbc, "");
+  CHECK(off != model("wd_on", Method::kGcbc, ", \"weight_decay\": 0.5"));
+  // The decay shrinks the weight matrices.
+  auto matrix_norm = [&](const std::string& name) {
+    Net n = LoadNet((d.dir.path / name).string());
+    double sq = 0;
+    for (auto& [k, v] : n->NamedTensors())
+      if (v.dim() >= 2) sq += v.pow(2).sum().item<double>();
+    return sq;
+  };
+  CHECK(matrix_norm("wd_on") < matrix_norm("wd_off"));
+  CHECK(off == model("wd_zero", Method::kGcbc, ", \"weight_decay\": 0.0"));
+  CHECK(model("wd_bc_off", Method::kBc, "") != model("wd_bc_on", Method::kBc, ", \"weight_decay\": 0.5"));
+}
+
 TEST_CASE("glue_episodes and event_goal change what play trains on, off they change nothing, LMP refuses event_goal") {
   Data& d = Shared();
-  auto model = [&](const std::string& name, Method m, const std::string& extra) {
-    const std::string bytes = test::ReadBytes(TrainExtra(d, name, m, extra, 30) + "/model.pt");
-    REQUIRE(bytes.size() > 1000);
-    return bytes;
-  };
+  auto model = [&](const std::string& name, Method m, const std::string& extra) { return ModelBytes(d, name, m, extra); };
   const std::string off = model("diag_off", Method::kGcbc, "");
   CHECK(off != model("glue_on", Method::kGcbc, ", \"glue_episodes\": 1"));
   CHECK(off == model("glue_off", Method::kGcbc, ", \"glue_episodes\": 0"));
