@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
 # Where Play-GCBC's gap to goal-conditioned BC on expert demos comes from (docs/learning.md, "The
-# play gap"): the same learner (GCBC defaults, 10k updates, seed 1, one thread) trained on four
+# play gap"): the same learner (GCBC defaults, 10k updates, seed 1, one thread) trained on five
 # datasets, each validated closed loop on RUN_DIR's expert val split (5 instances per task):
 #   expert25  25 expert demos per task (another seed), relabelled as play: narrow starts, one task per episode
 #   chained   60 min of the operator playing only the experts' task plans, chained (--op-expert-share 1)
-#   pace16    60 min of play at the experts' pace (--op-pace 1.6)
-#   play      60 min of default play (the main job's data)
-# Two trainings run side by side (about 15 minutes on 2 idle cores).
+#   play      60 min of default play (the main job's data: --op-expert-share 0.5 --op-pace 1.6)
+#   pace16    60 min of the operator's own repertoire at the experts' pace (--op-expert-share 0 --op-pace 1.6)
+#   operator  60 min of the operator's own repertoire at its own pace (--op-expert-share 0 --op-pace 1:
+#             the default play before 2026-12-18)
+# Two trainings run side by side (about 25 minutes on 2 idle cores).
 #
 #   benchmarks/play_gap.sh RUN_DIR [OUT]     e.g. benchmarks/play_gap.sh runs/main
 set -euo pipefail
@@ -26,8 +28,9 @@ data() {  # name: make OUT/name.h5
       $B/pg-import "$out/expert25_raw.h5" --out "$f" > /dev/null
       rm -f "$out/expert25_raw.h5" ;;
     chained) $B/pg-collect play --minutes 60 --seed 1 --threads 1 --op-expert-share 1 --out "$f" > /dev/null ;;
-    pace16) $B/pg-collect play --minutes 60 --seed 1 --threads 1 --op-pace 1.6 --out "$f" > /dev/null ;;
     play) $B/pg-collect play --minutes 60 --seed 1 --threads 1 --out "$f" > /dev/null ;;
+    pace16) $B/pg-collect play --minutes 60 --seed 1 --threads 1 --op-expert-share 0 --op-pace 1.6 --out "$f" > /dev/null ;;
+    operator) $B/pg-collect play --minutes 60 --seed 1 --threads 1 --op-expert-share 0 --op-pace 1 --out "$f" > /dev/null ;;
   esac
 }
 train() {  # name
@@ -40,12 +43,12 @@ train() {  # name
     touch "$d/done"
   fi
 }
-( train expert25; train pace16 ) &
+( train expert25; train pace16; train operator ) &
 a=$!
 ( train chained; train play ) &
 b=$!
 wait $a $b
-for n in expert25 chained pace16 play; do
+for n in expert25 chained play pace16 operator; do
   printf '%-9s val success at 2.5k/5k/7.5k/10k: %s\n' "$n" \
       "$(awk -F, 'NR > 1 && $8 != "" {printf "%.1f ", 100 * $8}' "$out/gcbc_$n/metrics.csv")"
 done

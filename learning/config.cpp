@@ -146,6 +146,11 @@ AnyConfig DefaultConfig(Method m) {
     // 10k, against the best 33.9 / 32.2% of 15k / 30k schedules with [64, 160]).
     c.common().kappa_low = m == Method::kGcbc ? 16 : 64;
     c.common().kappa_high = m == Method::kGcbc ? 96 : 160;
+    // A policy of 3 x 512 (not 256): on play like the experts' (the collection default) and on
+    // their chained plans, Play-GCBC 512 x 20-30k reached 51-58% on the validation split against
+    // 43% with 256 units at 30k (docs/learning.md, "Scale on the chained plans"). bc and mtbc keep
+    // 256, the size their figures were measured with.
+    c.common().policy_hidden = 512;
   } else {
     // No goal: a window of 2 is a uniformly drawn step (and the one after it).
     c.common().kappa_low = 2;

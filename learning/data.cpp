@@ -209,6 +209,13 @@ ObjectSwapIndex BuildObjectSwapIndex(const std::vector<EpisodeData>& eps) {
   return x;
 }
 
+EpisodeStep FlatStep(const std::vector<EpisodeData>& eps, uint64_t r) {
+  size_t ep = 0;
+  while (ep < eps.size() && r >= static_cast<uint64_t>(eps[ep].n)) r -= static_cast<uint64_t>(eps[ep++].n);
+  if (ep == eps.size()) throw Error("FlatStep: step beyond the episodes' total");
+  return {ep, static_cast<int64_t>(r)};
+}
+
 StateOverrides DrawObjectSwap(const std::vector<EpisodeData>& eps, const ObjectSwapIndex& index, const Window& w,
                               const CommonConfig& c, Rng& rng) {
   StateOverrides out;
@@ -238,10 +245,8 @@ StateOverrides DrawObjectSwap(const std::vector<EpisodeData>& eps, const ObjectS
   }
   for (int g = 0; g < 6; ++g) {
     if (!still[g] || rng.Uniform(0.0, 1.0) >= c.object_swap) continue;
-    uint64_t r = rng.Below(static_cast<uint64_t>(index.steps));
-    size_t ep = 0;
-    while (r >= static_cast<uint64_t>(eps[ep].n)) r -= static_cast<uint64_t>(eps[ep++].n);
-    const float* d = &eps[ep].state[static_cast<int64_t>(r) * kStateDim];
+    const EpisodeStep donor = FlatStep(eps, rng.Below(static_cast<uint64_t>(index.steps)));
+    const float* d = &eps[donor.episode].state[donor.t * kStateDim];
     if (g == 0) {
       for (int k = 8; k < 14; ++k) out.emplace_back(k, d[k]);
     } else if (g <= 2) {

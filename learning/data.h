@@ -116,6 +116,13 @@ class WindowSampler {
   int64_t max_len_ = 0;
 };
 
+// The (episode, step) of flat step r of the episodes laid end to end (r below their total steps).
+struct EpisodeStep {
+  size_t episode;
+  int64_t t;
+};
+EpisodeStep FlatStep(const std::vector<EpisodeData>& eps, uint64_t r);
+
 // Object swaps (CommonConfig::object_swap). The objects of the 22-d state: the block (values
 // 8-13), the door (14), the drawer (15), button i with lamp i (16 + i, 19 + i).
 struct ObjectSwapIndex {

@@ -56,10 +56,9 @@ Drawn Draw(const std::vector<EpisodeData>& eps, const WindowSampler& ws, Rng& rn
   for (size_t i = 0; i < w.size(); ++i) {
     if (ev && rng.Uniform(0.0, 1.0) < c.event_goal) {
       // A start uniformly over all steps; its window ends where the next scene change settles.
-      uint64_t r = rng.Below(static_cast<uint64_t>(ev->steps));
-      size_t ep = 0;
-      while (r >= static_cast<uint64_t>(eps[ep].n)) r -= static_cast<uint64_t>(eps[ep++].n);
-      const int64_t t = static_cast<int64_t>(r);
+      const EpisodeStep at = FlatStep(eps, rng.Below(static_cast<uint64_t>(ev->steps)));
+      const size_t ep = at.episode;
+      const int64_t t = at.t;
       const int32_t end = ev->end[ep][static_cast<size_t>(t)];
       const uint64_t tail = rng.Below(static_cast<uint64_t>(c.event_tail) + 1);
       if (end > t) {

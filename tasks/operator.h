@@ -20,11 +20,16 @@ struct OperatorOptions {
   double fidget_probability = 0.15;   // idle motion between goals
   double noise_m = 0.008;             // waypoint jitter
   double min_speed = 0.6, max_speed = 1.5;  // of the primitives' nominal timings (experts: 1.36-1.92)
-  double pace = 1.0;                  // multiplies every behaviour's speed (1.6 = the experts' pace)
+  // pace and expert_share: the defaults (1.6, 0.5) make half the behaviours the experts' own task
+  // plans and play the repertoire's at the experts' pace. Chosen on the validation split
+  // (docs/learning.md, "Play like the experts'"): Play-GCBC 512 x 20k 56.7 / 51.1% on two seeds
+  // against 26.7% on the previous default (1.0, 0): the operator's slow pace and its own plans,
+  // not memorising, separated its play from the evaluation's demos.
+  double pace = 1.6;                  // multiplies every behaviour's speed (1.6 = the experts' pace)
   double offgrip_m = 0.025;           // a flat block is gripped up to this far from its centre
   double detour_probability = 0.5;    // a via point on the way to a behaviour's first waypoint
   double pause_probability = 0.15;    // a hesitation at a random waypoint
-  double expert_share = 0.0;          // a behaviour is one of the experts' task plans (their habits), not the repertoire's
+  double expert_share = 0.5;          // a behaviour is one of the experts' task plans (their habits), not the repertoire's
   double rest_seconds = 0.0;          // > 0: after each behaviour the arm rests U(0.3, rest_seconds) s (choosing the next goal)
   double home_probability = 0.0;      // after a behaviour, return near the arm's rest pose (where the experts start)
   double segment_scale_min = 0.8, segment_scale_max = 1.3;  // every segment's duration scaled by U(min, max)

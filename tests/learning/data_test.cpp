@@ -75,6 +75,11 @@ TEST_CASE("Configs: round trip, unknown keys, ranges and types fail in one line 
   CHECK(DefaultConfig(Method::kBc).bc.kappa_high == 2);  // bc: a window is one step and the next
   CHECK(DefaultConfig(Method::kGcbc).gcbc.kappa_low == 16);  // gcbc: shorter windows than lmp (docs/learning.md)
   CHECK(DefaultConfig(Method::kGcbc).gcbc.kappa_high == 96);
+  // The play methods' policy is 512 wide (docs/learning.md); bc and mtbc keep 256.
+  CHECK(DefaultConfig(Method::kGcbc).gcbc.policy_hidden == 512);
+  CHECK(DefaultConfig(Method::kLmp).lmp.policy_hidden == 512);
+  CHECK(DefaultConfig(Method::kBc).bc.policy_hidden == 256);
+  CHECK(DefaultConfig(Method::kMtbc).mtbc.policy_hidden == 256);
   CHECK(PaperConfig(Method::kGcbc).gcbc.kappa_low == 64);
   auto err = [](Method m, const std::string& text) {
     try {
@@ -336,4 +341,18 @@ TEST_CASE("Scene change (static_keep): the block, door, drawer and lamps count, 
   CHECK(changed(14, 0.2f));        // door
   CHECK(changed(15, -0.2f));       // drawer
   CHECK(changed(20, 1.0f));        // a lamp switched
+}
+
+TEST_CASE("FlatStep: a flat step index over episodes laid end to end") {
+  std::vector<EpisodeData> eps(3);
+  eps[0].n = 4;
+  eps[1].n = 0;  // an empty episode is skipped
+  eps[2].n = 3;
+  const std::vector<std::pair<size_t, int64_t>> want = {{0, 0}, {0, 1}, {0, 2}, {0, 3}, {2, 0}, {2, 1}, {2, 2}};
+  for (uint64_t r = 0; r < want.size(); ++r) {
+    const EpisodeStep s = FlatStep(eps, r);
+    CHECK(s.episode == want[r].first);
+    CHECK(s.t == want[r].second);
+  }
+  CHECK_THROWS_WITH(FlatStep(eps, 7), Catch::Contains("beyond"));
 }

@@ -25,7 +25,9 @@ TEST_CASE("operator: pace plays the same behaviours faster", "[tasks][operator]"
   robot::Controller c(test::ShippedModel());
   Rng start_rng(3);
   const Snapshot s = Snap(c, c.InitialState(0.01, start_rng));
-  OperatorOptions slow, fast;
+  OperatorOptions slow, fast;  // the repertoire's behaviours (expert plans keep their own pace)
+  slow.expert_share = fast.expert_share = 0.0;
+  slow.pace = 1.0;
   fast.pace = 1.6;
   const Operator a(c, slow), b(c, fast);
   double ta = 0, tb = 0;
@@ -52,7 +54,9 @@ TEST_CASE("operator: home_probability ends behaviours near the rest pose", "[tas
     const Eigen::Vector3d d = p.back().position - home;
     return std::abs(d.x()) <= 0.03 + 1e-12 && std::abs(d.y()) <= 0.03 + 1e-12 && std::abs(d.z()) <= 0.02 + 1e-12;
   };
-  OperatorOptions never, always;
+  OperatorOptions never, always;  // the repertoire's behaviours (an expert plan ends where its task does)
+  never.expert_share = always.expert_share = 0.0;
+  never.home_probability = 0.0;
   always.home_probability = 1.0;
   int n_never = 0, n_always = 0;
   for (uint64_t seed = 0; seed < 30; ++seed) {
@@ -77,19 +81,26 @@ TEST_CASE("operator: expert_share plays the experts' task plans where they can s
   CHECK_FALSE(has(Task::kCloseSliding));
   CHECK_FALSE(has(Task::kPullOutOfShelf));
   CHECK_FALSE(has(Task::kGraspLift));
-  OperatorOptions all, none;
+  OperatorOptions all, none, half;  // half: the default
   all.expert_share = 1.0;
-  int experts = 0, repertoire = 0;
+  none.expert_share = 0.0;
+  CHECK(half.expert_share == 0.5);
+  int experts = 0, repertoire = 0, mixed = 0;
   for (uint64_t seed = 0; seed < 20; ++seed) {
-    Rng r0(seed), r1(seed);
-    std::string a, b;
+    Rng r0(seed), r1(seed), r2(seed);
+    std::string a, b, h;
     Operator(c, all).Next(s, r0, &a);
     Operator(c, none).Next(s, r1, &b);
+    Operator(c, half).Next(s, r2, &h);
     experts += a.rfind("expert_", 0) == 0;
     repertoire += b.rfind("expert_", 0) == 0;
+    mixed += h.rfind("expert_", 0) == 0;
   }
   CHECK(experts == 20);
   CHECK(repertoire == 0);
+  INFO("default share: " << mixed << " of 20 behaviours from the experts' plans");
+  CHECK(mixed >= 4);  // Binomial(20, 0.5): outside [4, 16] with probability 0.3%
+  CHECK(mixed <= 16);
 }
 
 TEST_CASE("operator: rest_seconds ends every behaviour with the arm held still", "[tasks][operator]") {
