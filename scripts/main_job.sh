@@ -140,7 +140,7 @@ run_queue() {  # runs the queued trainings, $threads at a time, with a progress 
       dir=${i#*|}
       if kill -0 "${i%%|*}" 2>/dev/null; then
         still+=("$i")
-        line=$(tr '\r' '\n' < "$dir.log" | { grep -a 'step ' || true; } | tail -n 1 | sed 's/^pg-train //')
+        line=$(tr '\r' '\n' < "$dir.log" | { grep -aE 'step | steps \(' || true; } | tail -n 1 | sed 's/^pg-train //')
         printf '   [%4ds] %-12s %s\n' $(( $(date +%s) - t0 )) "$(basename "$dir")" "$line" >&2
       else
         if ! wait "${i%%|*}"; then
