@@ -10,7 +10,7 @@
 #
 #   scripts/main_job.sh [--full] [--out DIR] [--threads N]
 #
-# default  ~30 minutes on 2 cores: 60 min of play, 100/10/10 expert demos per task, 15k updates for
+# default  ~30 minutes on 2 cores: 180 min of play, 100/10/10 expert demos per task, 15k updates for
 #          LMP and GCBC, 8k for Multitask BC, 1.5k per BC task, each model kept at its best
 #          closed-loop validation success (val split), robustness at 0, 0.1, ..., 0.4 m.
 # --full   the paper-scale experiment: 180 min of play, 100/10/10 demos per task, 3 seeds of every
@@ -53,7 +53,7 @@ if [ $full -eq 1 ]; then
   seeds="1 2 3"; levels="0 0.05 0.1 0.15 0.2 0.25 0.3 0.35 0.4"; ablation="30 60 90 180"
 else
   out=${out:-runs/main}
-  play_min=${PG_PLAY_MINUTES:-60}; demos=${PG_DEMOS:-100}; val=10; test=10
+  play_min=${PG_PLAY_MINUTES:-180}; demos=${PG_DEMOS:-100}; val=10; test=10
   steps_lmp=${PG_STEPS_LMP:-15000}; steps_gcbc=${PG_STEPS_GCBC:-15000}; steps_bc=${PG_STEPS_BC:-1500}; steps_mtbc=${PG_STEPS_MTBC:-8000}
   seeds="1"; levels="0 0.1 0.2 0.3 0.4"; ablation=""
 fi
