@@ -153,9 +153,9 @@ static std::string TrainExtra(Data& d, const std::string& name, Method m, const 
   return m == Method::kBc ? o.out + "/" + TaskNames()[0] : o.out;
 }
 
-// The bytes of model.pt of a TrainExtra run of 30 steps.
-static std::string ModelBytes(Data& d, const std::string& name, Method m, const std::string& extra) {
-  const std::string bytes = test::ReadBytes(TrainExtra(d, name, m, extra, 30) + "/model.pt");
+// The bytes of model.pt of a TrainExtra run of 30 steps on the shared data.
+static std::string ModelBytes(const std::string& name, Method m, const std::string& extra) {
+  const std::string bytes = test::ReadBytes(TrainExtra(Shared(), name, m, extra, 30) + "/model.pt");
   REQUIRE(bytes.size() > 1000);  // a model was written where it is read
   return bytes;
 }
@@ -180,29 +180,24 @@ TEST_CASE("ema: training is unchanged, the saved weights are the average") {
 }
 
 TEST_CASE("rest_goal_keep: redraws play windows whose goal finds the arm moving; BC is untouched") {
-  Data& d = Shared();
-  auto model = [&](const std::string& name, Method m, const std::string& extra) { return ModelBytes(d, name, m, extra); };
-  const std::string off = model("rest_off", Method::kGcbc, "");
-  CHECK(off != model("rest_on", Method::kGcbc, ", \"rest_goal_keep\": 0.1"));
-  CHECK(off == model("rest_one", Method::kGcbc, ", \"rest_goal_keep\": 1.0"));
-  CHECK(model("rest_bc_off", Method::kBc, "") == model("rest_bc_on", Method::kBc, ", \"rest_goal_keep\": 0.1"));
+  const std::string off = ModelBytes("rest_off", Method::kGcbc, "");
+  CHECK(off != ModelBytes("rest_on", Method::kGcbc, ", \"rest_goal_keep\": 0.1"));
+  CHECK(off == ModelBytes("rest_one", Method::kGcbc, ", \"rest_goal_keep\": 1.0"));
+  CHECK(ModelBytes("rest_bc_off", Method::kBc, "") == ModelBytes("rest_bc_on", Method::kBc, ", \"rest_goal_keep\": 0.1"));
 }
 
 TEST_CASE("object_swap changes what play trains on (gcbc, lmp); 0 changes nothing; BC is untouched") {
-  Data& d = Shared();
-  auto model = [&](const std::string& name, Method m, const std::string& extra) { return ModelBytes(d, name, m, extra); };
-  const std::string off = model("swap_off", Method::kGcbc, "");
-  CHECK(off != model("swap_on", Method::kGcbc, ", \"object_swap\": 1.0"));
-  CHECK(off == model("swap_zero", Method::kGcbc, ", \"object_swap\": 0.0"));
-  CHECK(model("swap_lmp_off", Method::kLmp, "") != model("swap_lmp_on", Method::kLmp, ", \"object_swap\": 1.0"));
-  CHECK(model("swap_bc_off", Method::kBc, "") == model("swap_bc_on", Method::kBc, ", \"object_swap\": 1.0"));
+  const std::string off = ModelBytes("swap_off", Method::kGcbc, "");
+  CHECK(off != ModelBytes("swap_on", Method::kGcbc, ", \"object_swap\": 1.0"));
+  CHECK(off == ModelBytes("swap_zero", Method::kGcbc, ", \"object_swap\": 0.0"));
+  CHECK(ModelBytes("swap_lmp_off", Method::kLmp, "") != ModelBytes("swap_lmp_on", Method::kLmp, ", \"object_swap\": 1.0"));
+  CHECK(ModelBytes("swap_bc_off", Method::kBc, "") == ModelBytes("swap_bc_on", Method::kBc, ", \"object_swap\": 1.0"));
 }
 
 TEST_CASE("weight_decay changes the weights of every method; 0 changes nothing") {
   Data& d = Shared();
-  auto model = [&](const std::string& name, Method m, const std::string& extra) { return ModelBytes(d, name, m, extra); };
-  const std::string off = model("wd_off", Method::kGcbc, "");
-  CHECK(off != model("wd_on", Method::kGcbc, ", \"weight_decay\": 0.5"));
+  const std::string off = ModelBytes("wd_off", Method::kGcbc, "");
+  CHECK(off != ModelBytes("wd_on", Method::kGcbc, ", \"weight_decay\": 0.5"));
   // The decay shrinks the weight matrices.
   auto matrix_norm = [&](const std::string& name) {
     Net n = LoadNet((d.dir.path / name).string());
@@ -212,19 +207,17 @@ TEST_CASE("weight_decay changes the weights of every method; 0 changes nothing")
     return sq;
   };
   CHECK(matrix_norm("wd_on") < matrix_norm("wd_off"));
-  CHECK(off == model("wd_zero", Method::kGcbc, ", \"weight_decay\": 0.0"));
-  CHECK(model("wd_bc_off", Method::kBc, "") != model("wd_bc_on", Method::kBc, ", \"weight_decay\": 0.5"));
+  CHECK(off == ModelBytes("wd_zero", Method::kGcbc, ", \"weight_decay\": 0.0"));
+  CHECK(ModelBytes("wd_bc_off", Method::kBc, "") != ModelBytes("wd_bc_on", Method::kBc, ", \"weight_decay\": 0.5"));
 }
 
 TEST_CASE("glue_episodes and event_goal change what play trains on, off they change nothing, LMP refuses event_goal") {
-  Data& d = Shared();
-  auto model = [&](const std::string& name, Method m, const std::string& extra) { return ModelBytes(d, name, m, extra); };
-  const std::string off = model("diag_off", Method::kGcbc, "");
-  CHECK(off != model("glue_on", Method::kGcbc, ", \"glue_episodes\": 1"));
-  CHECK(off == model("glue_off", Method::kGcbc, ", \"glue_episodes\": 0"));
-  CHECK(off != model("event_on", Method::kGcbc, ", \"event_goal\": 1.0, \"event_stable\": 2"));
-  CHECK(off == model("event_zero", Method::kGcbc, ", \"event_goal\": 0.0"));
-  CHECK_THROWS_WITH(TrainExtra(d, "event_lmp", Method::kLmp, ", \"event_goal\": 0.5", 30),
+  const std::string off = ModelBytes("diag_off", Method::kGcbc, "");
+  CHECK(off != ModelBytes("glue_on", Method::kGcbc, ", \"glue_episodes\": 1"));
+  CHECK(off == ModelBytes("glue_off", Method::kGcbc, ", \"glue_episodes\": 0"));
+  CHECK(off != ModelBytes("event_on", Method::kGcbc, ", \"event_goal\": 1.0, \"event_stable\": 2"));
+  CHECK(off == ModelBytes("event_zero", Method::kGcbc, ", \"event_goal\": 0.0"));
+  CHECK_THROWS_WITH(TrainExtra(Shared(), "event_lmp", Method::kLmp, ", \"event_goal\": 0.5", 30),
                     Catch::Contains("event_goal") && Catch::Contains("gcbc only"));
 }
 
