@@ -81,6 +81,9 @@ TEST_CASE("Configs: round trip, unknown keys, ranges and types fail in one line 
   CHECK(DefaultConfig(Method::kBc).bc.policy_hidden == 256);
   CHECK(DefaultConfig(Method::kMtbc).mtbc.policy_hidden == 256);
   CHECK(PaperConfig(Method::kGcbc).gcbc.kappa_low == 64);
+  // Every method floors the normaliser's standard deviations at 0.05 (docs/learning.md, "The
+  // normaliser's floor"): 0.01 let near-constant columns of one task's demos blow up in closed loop.
+  for (Method m : {Method::kLmp, Method::kGcbc, Method::kBc, Method::kMtbc}) CHECK(DefaultConfig(m).common().std_floor == 0.05);
   auto err = [](Method m, const std::string& text) {
     try {
       ParseConfig(m, text, "bad.json");

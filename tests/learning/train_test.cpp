@@ -362,7 +362,10 @@ TEST_CASE("Pixels: the conv encoder path trains and acts on images") {
   test::TempDir dir;
   const std::string play = (dir.path / "rgb.h5").string();
   test::WriteTinyPlay(play, 3, 60, 40);
-  const Run r = TrainTiny(dir.path, "rgb_gcbc", Method::kGcbc, play, 100, 1, ObsKind::kRgb);
+  // The synthetic play's proprioception moves by millimetres: with the default floor (0.05) its
+  // standardised features hardly vary and the NLL falls more slowly; 0.01 keeps this test about the
+  // conv path, as it was written.
+  const Run r = TrainTiny(dir.path, "rgb_gcbc", Method::kGcbc, play, 100, 1, ObsKind::kRgb, {}, "\"std_floor\": 0.01");
   CHECK(r.metrics.back().nll < r.metrics.front().nll / 1.5);
   auto p = LoadPolicies(r.dir)->Make();
   rollout::Goal goal;
