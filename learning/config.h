@@ -89,11 +89,9 @@ struct CommonConfig {
   // State features: rot_features = 1 gives orientations (gripper, block) as the first two columns
   // of their rotation matrices (continuous everywhere; Euler angles jump at the upright block's
   // gimbal lock and at the yaw seam); 0 = the 22-d state as stored (Euler). A feature's standard
-  // deviation is floored at std_floor (a near-constant column cannot blow up to z = 20). The floor
-  // is in the features' own units (metres, rotation-matrix entries, metres of finger opening):
-  // 0.05 since the session of 2026-12-18 (third); with 0.01 a column that hardly varies in the
-  // training data (the gripper's tilt in one task's demos: std 0.01 after the floor) turned a
-  // closed-loop tilt of a few degrees into z-scores of 5 and more, and per-task BC answered with
+  // deviation is floored at std_floor, in the features' own units (metres, rotation-matrix entries,
+  // metres of finger opening). At 0.01 the gripper's rotation entries in one task's demos sat at the
+  // floor, so a 3-degree tilt (0.05) read as 5 standard deviations, and per-task BC answered with
   // targets 70 mm the wrong way (push_blue: a 6-step cycle in place; docs/learning.md).
   int rot_features = 1;
   double std_floor = 0.05;

@@ -11,7 +11,7 @@
 #   scripts/main_job.sh [--full] [--out DIR] [--threads N]
 #
 # default  ~30 minutes on 2 cores: 180 min of play, 100/10/10 expert demos per task, 15k updates for
-#          LMP and GCBC, 8k for Multitask BC, 1.5k per BC task, each model kept at its best
+#          LMP and GCBC, 8k for Multitask BC, 2.5k per BC task, each model kept at its best
 #          closed-loop validation success (val split), robustness at 0, 0.1, ..., 0.4 m.
 # --full   the paper-scale experiment: 180 min of play, 100/10/10 demos per task, 3 seeds of every
 #          method, robustness at 0, 0.05, ..., 0.4 m (4 methods: seed 1), and the data ablation

@@ -362,9 +362,9 @@ TEST_CASE("Pixels: the conv encoder path trains and acts on images") {
   test::TempDir dir;
   const std::string play = (dir.path / "rgb.h5").string();
   test::WriteTinyPlay(play, 3, 60, 40);
-  // The synthetic play's proprioception moves by millimetres: with the default floor (0.05) its
-  // standardised features hardly vary and the NLL falls more slowly; 0.01 keeps this test about the
-  // conv path, as it was written.
+  // This test is about the conv path and keeps the floor it was written with: at the default 0.05
+  // the synthetic fingers (0.01 or 0.04 m, std 0.015) are standardised to a third of their range
+  // and this 100-update run's NLL fell from 47.4 to 32.7 only, short of the 1.5x checked here.
   const Run r = TrainTiny(dir.path, "rgb_gcbc", Method::kGcbc, play, 100, 1, ObsKind::kRgb, {}, "\"std_floor\": 0.01");
   CHECK(r.metrics.back().nll < r.metrics.front().nll / 1.5);
   auto p = LoadPolicies(r.dir)->Make();
