@@ -92,6 +92,9 @@ int EvalMain(int argc, char** argv) {
                "the end is then not measured)");
   app.add_option("--sample-noise", o.sample_noise, "Learned policies: scale of the logistic noise of a sampled action "
                  "(0 = the drawn component's mean; default: the model's sample_noise)")->check(apps::Num(0.0, 10.0));
+  app.add_option("--finger-mode", o.finger_mode, "Learned policies: 1 = the finger target is the most probable "
+                 "component's mean, the pose still sampled; 0 = sampled (default: the model's finger_mode)")
+      ->check(apps::Int(0, 1));
   app.add_flag("--action-mode", o.action_mode, "Learned policies act with the mode of their action distribution "
                "instead of a sample");
   app.add_flag("--plan-mean", o.plan_mean, "Play-LMP uses the proposal's mean plan instead of a sample");
@@ -176,6 +179,7 @@ int EvalMain(int argc, char** argv) {
   po.action_mode = o.action_mode;
   po.plan_mean = o.plan_mean;
   po.sample_noise = o.sample_noise;
+  po.finger_mode = o.finger_mode;
   po.chunk_exec = o.chunk_exec;
   po.replan_every = o.replan_every;
   const eval::AgentLoader trained = [po](const std::string& dir) {

@@ -52,6 +52,8 @@ class PgNet(nn.Module):
     def __init__(self, method, obs, c, img_hw=(0, 0)):
         super().__init__()
         self.method, self.obs, self.c = method, obs, c
+        if c.get("vel_frames", 0):
+            raise ValueError("vel_frames > 0 (the policy's motion features) is not implemented in pg_models.py")
         if obs == "rgb":
             self.conv1 = nn.Conv2d(3, 32, 8, stride=4)
             self.conv2 = nn.Conv2d(32, 64, 4, stride=2)

@@ -96,10 +96,12 @@ void CommonFields(CommonConfig& c, std::vector<Field>& f) {
   I("image_embed", c.image_embed, 1, 4096);
   I("goal_proprio", c.goal_proprio, 0, 1);
   I("goal_delta", c.goal_delta, 0, 1);
+  I("vel_frames", c.vel_frames, 0, 30);
   D("relative_pos", c.relative_pos, 0.0, 1.0);
   D("relative_rot", c.relative_rot, 0.0, 3.2);
   D("max_target_m", c.max_target_m, 0.0, 10.0);
   D("sample_noise", c.sample_noise, 0.0, 10.0);
+  I("finger_mode", c.finger_mode, 0, 1);
   I("replan_every", c.replan_every, 1, 100000);
   I("chunk", c.chunk, 1, 64);
   I("chunk_exec", c.chunk_exec, 0, 64);
@@ -200,6 +202,8 @@ void ValidateConfig(const AnyConfig& config, const std::string& where) {
   if (k.policy_frames > k.kappa_low - 1)
     Fail(where, "key 'policy_frames': " + std::to_string(k.policy_frames) + " is more than the kappa_low - 1 = " +
                     std::to_string(k.kappa_low - 1) + " steps a window has before its goal");
+  if (k.vel_frames > 0 && k.goal_delta)
+    Fail(where, "key 'vel_frames': not with goal_delta 1 (set one of them to 0)");
   if (k.chunk > 1 && !k.policy_mlp)
     Fail(where, "key 'chunk': action chunks need the MLP policy (policy_mlp 1)");
   if (k.chunk_exec > k.chunk)

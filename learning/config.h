@@ -120,6 +120,12 @@ struct CommonConfig {
   // goal_delta = 1 (lmp, gcbc, state): the policy also reads goal - state (feature-wise, over the
   // goal's features), so what must still change is an input rather than something to infer.
   int goal_delta = 0;
+  // vel_frames = H > 0: the policy also reads how the arm moved over the last H steps (VelFeatures,
+  // learning/data.h: end-effector displacement, yaw and finger change, in fixed physical units),
+  // from the recorded states in training and the observed ones in a rollout (the first step's
+  // history is the first state itself, as at an episode's start). An MLP policy without it sees
+  // one state: an arm passing through a point and one paused there look alike. 0 = off.
+  int vel_frames = 0;
   // Action frame. With relative_pos / relative_rot > 0 the end-effector position (3) / orientation
   // (3) targets are learned relative to the current end-effector pose, over +-relative_pos m /
   // +-relative_rot rad (0.08 and 0.5 give 0.6 mm and 3.9 mrad bins); the fingers stay absolute.
@@ -136,6 +142,10 @@ struct CommonConfig {
   // scaled by sample_noise (1 = a true sample, 0 = the component's mean: the mixture still
   // chooses among its modes, without the logistic's heavy tails).
   double sample_noise = 1.0;
+  // Inference: finger_mode = 1 takes the finger target (action dimension 7) from the most probable
+  // component's mean instead of a sample, while the pose is still sampled. A sampled finger target
+  // flickers between open and closed on the approach and the fingers settle half-closed.
+  int finger_mode = 0;
   // Inference: the recurrent state (and LMP's plan) is renewed every replan_every steps.
   int replan_every = 32;
   // Action chunks (MLP policies): with chunk = k > 1 the policy predicts the actions of the next k

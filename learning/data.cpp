@@ -122,6 +122,16 @@ TrainData LoadTrainData(const std::string& path, Method method, ObsKind obs, int
 
 int FeatureDim(const CommonConfig& c) { return c.rot_features == 2 ? 34 : c.rot_features ? 28 : kStateDim; }
 int ProprioDim(const CommonConfig& c) { return c.rot_features ? 11 : kProprioDim; }
+int VelDim(const CommonConfig& c) { return c.vel_frames > 0 ? kVelDim : 0; }
+
+void VelFeatures(const float* now, const float* past, int frames, float* out) {
+  const double h = std::max(frames, 1);
+  for (int k = 0; k < 3; ++k) out[k] = static_cast<float>((double(now[k]) - past[k]) / (0.01 * h));
+  double dyaw = double(now[5]) - past[5];
+  dyaw -= 2.0 * M_PI * std::floor((dyaw + M_PI) / (2.0 * M_PI));
+  out[3] = static_cast<float>(dyaw / (0.05 * h));
+  out[4] = static_cast<float>((double(now[6]) - past[6]) / (0.003 * h));
+}
 
 namespace {
 // SceneChanges on rot_features-1 features.

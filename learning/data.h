@@ -58,6 +58,12 @@ int FeatureDim(const CommonConfig& c);
 // Features of the proprioceptive part (the rgb models' extra input): the first ProprioDim values.
 int ProprioDim(const CommonConfig& c);
 void Featurize(const float* state, const CommonConfig& c, float* out);
+// The policy's motion features (CommonConfig::vel_frames = H > 0; VelDim values, else none) from
+// the 22-d state now and H steps before: end-effector displacement (x, y, z) in cm per step, the
+// yaw change (wrapped) in 0.05 rad per step, the first finger's change in 3 mm per step.
+constexpr int kVelDim = 5;
+int VelDim(const CommonConfig& c);
+void VelFeatures(const float* now, const float* past, int frames, float* out);
 
 // Whether the scene (not the arm) differs between two 22-d states: the block moved by more than
 // 2 cm or turned by more than ~0.3 (a rotation-matrix entry), the door or drawer by more than 0.1

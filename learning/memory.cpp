@@ -33,7 +33,7 @@ MemoryEstimate EstimateTraining(const AnyConfig& config, ObsKind obs, int img_h,
   const int64_t fd = rgb ? c.image_embed + P : F;
   int64_t gd = 0;
   if (UsesPlay(config.method)) gd = rgb ? c.image_embed : (c.goal_proprio ? F : F - P);
-  int64_t pin = fd + gd;
+  int64_t pin = fd + VelDim(c) + gd;
   if (c.goal_delta && !rgb) pin += gd;
   if (config.method == Method::kLmp) pin += config.lmp.z_dim;
   if (config.method == Method::kMtbc) pin += kNumTasks;

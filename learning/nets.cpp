@@ -23,7 +23,7 @@ int NetSpec::goal_dim() const {
   return c.goal_proprio ? FeatureDim(c) : FeatureDim(c) - ProprioDim(c);
 }
 int NetSpec::policy_in() const {
-  int n = feat_dim() + goal_dim();
+  int n = feat_dim() + VelDim(config.common()) + goal_dim();
   if (config.common().goal_delta && obs == ObsKind::kState) n += goal_dim();
   if (method() == Method::kLmp) n += config.lmp.z_dim;
   if (method() == Method::kMtbc) n += kNumTasks;
@@ -217,6 +217,7 @@ Modl NetImpl::Policy(const torch::Tensor& input, const torch::Tensor& h, torch::
 Losses NetImpl::Loss(const Batch& b, const torch::Tensor& eps) {
   const CommonConfig& c = spec_.config.common();
   torch::Tensor steps = Features(b.states, b.images);
+  if (b.vel.defined()) steps = torch::cat({steps, b.vel}, -1);
   if (b.noise.defined()) steps = steps + b.noise;
   torch::Tensor goal, z, task;
   Losses L;
@@ -319,7 +320,7 @@ torch::Tensor Gather(const std::vector<EpisodeData>& eps, const std::vector<Wind
 torch::Tensor InputNoise(const NetSpec& spec, int64_t B, int64_t P, Rng& rng) {
   const CommonConfig& c = spec.config.common();
   if (c.state_noise <= 0 || spec.obs != ObsKind::kState) return torch::Tensor();
-  const int F = FeatureDim(c);
+  const int F = FeatureDim(c) + VelDim(c);
   // Buttons and lamps (six features after door and drawer) get none; rot_features 2 appends six
   // continuous relative features after them.
   const int discrete_begin = (c.rot_features ? 28 : kStateDim) - 6, discrete_end = discrete_begin + 6;
@@ -369,6 +370,17 @@ Batch MakeBatch(const std::vector<EpisodeData>& eps, const std::vector<Window>& 
     tasks[i] = e.task;
   }
   b.actions = NormalizeActions(acts, raw, c, spec.range).reshape({B, P, K * kActionDim});
+  if (c.vel_frames > 0) {
+    b.vel = torch::empty({B, P, kVelDim});
+    for (int64_t i = 0; i < B; ++i) {
+      const EpisodeData& e = eps[ws[i].episode];
+      for (int64_t j = 0; j < P; ++j) {
+        const int64_t t = ws[i].start + po[i][j], u = std::max<int64_t>(0, t - c.vel_frames);
+        VelFeatures(&e.state[t * kStateDim], &e.state[u * kStateDim], c.vel_frames,
+                    b.vel.data_ptr<float>() + (i * P + j) * kVelDim);
+      }
+    }
+  }
   if (UsesPlay(spec.method())) {
     std::vector<std::vector<int>> first(B, std::vector<int>{0}), last(B);
     for (int64_t i = 0; i < B; ++i) last[i] = {ws[i].length - 1};

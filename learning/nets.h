@@ -51,7 +51,8 @@ struct Batch {
   torch::Tensor goal, goal_images;           // [B, 1, F]
   torch::Tensor recog, recog_images;         // [B, R, F] (lmp) or undefined
   torch::Tensor task;                        // [B] int64 (mtbc) or undefined
-  torch::Tensor noise;                       // [B, P, F] added to the standardised policy input, or undefined
+  torch::Tensor vel;                         // [B, P, VelDim] motion features (vel_frames > 0), or undefined
+  torch::Tensor noise;                       // [B, P, F + VelDim] added to the policy's step input, or undefined
 };
 
 struct Losses {

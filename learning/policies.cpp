@@ -2,6 +2,7 @@
 
 #include <torch/torch.h>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -47,6 +48,7 @@ class NetPolicy : public rollout::Policy {
     goal_emb_ = torch::Tensor();
     h_ = torch::Tensor();
     t_ = 0;
+    history_.clear();
     queue_.clear();
     next_ = 0;
     const Method m = nets_.begin()->second->spec().method();
@@ -77,6 +79,21 @@ class NetPolicy : public rollout::Policy {
     const NetSpec& spec = net_->spec();
     const CommonConfig& c = spec.config.common();
     const torch::Tensor f = ObsFeatures(net_, obs);
+    torch::Tensor fv = f;  // the policy's step input: the features, then the motion features
+    const int H = net_->spec().config.common().vel_frames;
+    if (H > 0) {
+      // The motion over the last H observations (the first observation stands in for the steps
+      // before it, as an episode's first state does in training).
+      const auto s = rollout::StateVector(obs);
+      std::array<float, kStateDim> now{};
+      for (int k = 0; k < kStateDim; ++k) now[k] = static_cast<float>(s[k]);
+      history_.push_back(now);
+      const std::array<float, kStateDim>& past = history_[history_.size() > static_cast<size_t>(H) ? history_.size() - 1 - H : 0];
+      float v[kVelDim];
+      VelFeatures(now.data(), past.data(), H, v);
+      fv = torch::cat({f, torch::from_blob(v, {1, 1, kVelDim}).clone()}, -1);
+      if (history_.size() > static_cast<size_t>(H) + 1) history_.erase(history_.begin());
+    }
     if (t_ % replan_ == 0) {
       h_ = torch::Tensor();
       queue_.clear();
@@ -98,7 +115,7 @@ class NetPolicy : public rollout::Policy {
     if (next_ >= queue_.size()) {
       // A new chunk: K steps' mixtures from this observation; the first `exec` are drawn (in step
       // order, each step's 8 dimensions as one sample) and executed one per call.
-      const torch::Tensor in = net_->PolicyInput(f, goal_emb_, spec.method() == Method::kLmp ? z_ : torch::Tensor(), task_);
+      const torch::Tensor in = net_->PolicyInput(fv, goal_emb_, spec.method() == Method::kLmp ? z_ : torch::Tensor(), task_);
       torch::Tensor h;
       Modl m = net_->Policy(in, h_, &h);
       h_ = h;
@@ -119,6 +136,15 @@ class NetPolicy : public rollout::Policy {
         for (int64_t i = 0; i < exec; ++i) {
           Modl one{lg[i].contiguous(), mu[i].contiguous(), ls[i].contiguous()};
           ModlSample(one, c.bins, c.log_scale_min, rng_, opt_.action_mode, x.data() + i * kActionDim, noise);
+        }
+      }
+      if (opt_.finger_mode >= 0 ? opt_.finger_mode : c.finger_mode) {
+        // The finger target from the most probable component (after the sample, so that the RNG
+        // stream and every other dimension are those of a fully sampled action).
+        for (int64_t i = 0; i < exec; ++i) {
+          Modl f{lg[i].slice(0, kActionDim - 1).contiguous(), mu[i].slice(0, kActionDim - 1).contiguous(),
+                 ls[i].slice(0, kActionDim - 1).contiguous()};
+          ModlSample(f, c.bins, c.log_scale_min, rng_, true, x.data() + i * kActionDim + kActionDim - 1, 0.0);
         }
       }
       for (int64_t i = 0; i < exec; ++i)
@@ -144,6 +170,7 @@ class NetPolicy : public rollout::Policy {
   Rng rng_;
   rollout::Goal goal_;
   torch::Tensor task_, goal_emb_, h_, z_;
+  std::vector<std::array<float, kStateDim>> history_;  // vel_frames: the last vel_frames + 1 observations
   std::vector<robot::Action> queue_;  // the current chunk's drawn actions, executed from next_
   size_t next_ = 0;
   int64_t t_ = 0;

@@ -25,6 +25,7 @@ struct PolicyOptions {
   int threads = 0;           // > 0: torch::set_num_threads
   double sample_noise = -1;  // >= 0: overrides the model's sample_noise (learning/config.h)
   int chunk_exec = 0;        // > 0: overrides the model's chunk_exec (at most its chunk)
+  int finger_mode = -1;      // >= 0: overrides the model's finger_mode (learning/config.h)
 };
 
 // `dir` is a run directory of pg-train (or a bc task's subdirectory). Throws a one-line pg::Error

@@ -174,6 +174,30 @@ TEST_CASE("Features: rotation-matrix columns are the rotation, continuous across
   REQUIRE(FeatureDim(e) == kStateDim);
 }
 
+TEST_CASE("Motion features (vel_frames): displacement per step in fixed units, yaw wrapped across the seam") {
+  CommonConfig c;
+  CHECK(VelDim(c) == 0);  // off by default
+  c.vel_frames = 2;
+  CHECK(VelDim(c) == kVelDim);
+  float now[kStateDim] = {}, past[kStateDim] = {};
+  now[0] = 0.12f, past[0] = 0.10f;    // 2 cm in x over 2 steps: 1 (cm per step)
+  now[2] = 0.70f, past[2] = 0.71f;    // 1 cm down: -0.5
+  now[5] = 3.1f, past[5] = -3.1f;     // yaw across +-pi: -0.083 rad, not +6.2
+  now[6] = 0.034f, past[6] = 0.04f;   // fingers closing 6 mm: -1
+  float v[kVelDim];
+  VelFeatures(now, past, 2, v);
+  CHECK(v[0] == Approx(1.0).epsilon(1e-5));
+  CHECK(v[1] == Approx(0.0).margin(1e-7));
+  CHECK(v[2] == Approx(-0.5).epsilon(1e-4));
+  CHECK(v[3] == Approx((6.2 - 2 * M_PI) / 0.1).epsilon(1e-3));
+  CHECK(v[4] == Approx(-1.0).epsilon(1e-4));
+  // goal_delta reads the features without the motion part: the two together are refused.
+  AnyConfig a = DefaultConfig(Method::kGcbc);
+  a.common().vel_frames = 3;
+  a.common().goal_delta = 1;
+  CHECK_THROWS_WITH(ValidateConfig(a, "c.json"), "c.json: key 'vel_frames': not with goal_delta 1 (set one of them to 0)");
+}
+
 TEST_CASE("Features: rot_features 2 appends the block relative to the gripper, in the world and the block's frame") {
   CommonConfig c;
   c.rot_features = 2;

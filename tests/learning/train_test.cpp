@@ -271,6 +271,40 @@ TEST_CASE("Trained models act as rollout::Policy objects: seeded, bounded, repla
   CHECK_THROWS_AS(LoadPolicies(lmp.dir)->Make()->Reset(rollout::Goal(), 1), Error);
 }
 
+TEST_CASE("vel_frames: the policy reads how the arm moved over the last steps; without it only the state counts") {
+  Data& d = Shared();
+  PolicyOptions det;
+  det.plan_mean = det.action_mode = true;
+  det.replan_every = 1;  // LMP's plan from the current observation, not the first
+  rollout::Goal goal;
+  goal.has_obs = true;
+  goal.obs = TinyObs(0, 0.2);
+  // The same last observation (x = 0) reached at rest or moving at 2 cm per step.
+  auto third = [&](const std::string& dir, double speed) {
+    auto p = LoadPolicies(dir, det)->Make();
+    p->Reset(goal, 1);
+    p->Act(TinyObs(0, 2 * speed));
+    p->Act(TinyObs(1, speed));
+    return p->Act(TinyObs(2, 0.0));
+  };
+  for (Method m : {Method::kGcbc, Method::kLmp}) {
+    const Run vel = TrainTiny(d.dir.path, std::string("vel_") + MethodName(m), m, d.play, 30, 1, ObsKind::kState, {},
+                              "\"vel_frames\": 2");
+    const Run plain = TrainTiny(d.dir.path, std::string("novel_") + MethodName(m), m, d.play, 30);
+    INFO(MethodName(m));
+    CHECK(static_cast<bool>(third(vel.dir, 0.0) != third(vel.dir, 0.02)));
+    CHECK(static_cast<bool>(third(plain.dir, 0.0) == third(plain.dir, 0.02)));
+    // A reset forgets the history: the same sequence gives the same actions.
+    auto p = LoadPolicies(vel.dir, det)->Make();
+    std::vector<robot::Action> a, b;
+    for (auto* out : {&a, &b}) {
+      p->Reset(goal, 1);
+      for (int t = 0; t < 6; ++t) out->push_back(p->Act(TinyObs(t, 0.01 * t)));
+    }
+    CHECK(static_cast<bool>(a == b));
+  }
+}
+
 TEST_CASE("Action chunks: k steps' labels are learned, a chunk is executed open loop for chunk_exec steps") {
   Data& d = Shared();
   const std::string keys = R"("chunk": 4, "chunk_exec": 3, "max_target_m": 0.0)";
@@ -427,11 +461,12 @@ TEST_CASE("Closed-loop validation during training keeps the best-validated weigh
 TEST_CASE("Memory estimate: the parameter count is the network's, the default configs fit in a few hundred MB") {
   for (Method m : {Method::kLmp, Method::kGcbc, Method::kBc, Method::kMtbc}) {
     for (ObsKind obs : {ObsKind::kState, ObsKind::kRgb}) {
-      for (int variant = 0; variant < 4; ++variant) {
+      for (int variant = 0; variant < 5; ++variant) {
         NetSpec spec;
         spec.config = variant == 1 ? PaperConfig(m) : DefaultConfig(m);
         if (variant == 1 || variant == 3) spec.config.common().goal_proprio = 0;
-        if (variant >= 2) spec.config.common().goal_delta = 1;
+        if (variant == 2 || variant == 3) spec.config.common().goal_delta = 1;
+        if (variant == 4) spec.config.common().vel_frames = 3;
         if (variant == 3) spec.config.common().chunk = 5;
         spec.obs = obs;
         spec.img_h = spec.img_w = obs == ObsKind::kRgb ? 64 : 0;
