@@ -95,6 +95,9 @@ int EvalMain(int argc, char** argv) {
   app.add_option("--finger-mode", o.finger_mode, "Learned policies: 1 = the finger target is the most probable "
                  "component's mean, the pose still sampled; 0 = sampled (default: the model's finger_mode)")
       ->check(apps::Int(0, 1));
+  app.add_option("--action-smooth", o.action_smooth, "Learned policies: execute a moving average of the drawn "
+                 "position and finger targets with this weight on the previous one (0 = as drawn; default: the model's action_smooth)")
+      ->check(apps::Num(0.0, 0.99));
   app.add_flag("--action-mode", o.action_mode, "Learned policies act with the mode of their action distribution "
                "instead of a sample");
   app.add_flag("--plan-mean", o.plan_mean, "Play-LMP uses the proposal's mean plan instead of a sample");
@@ -180,6 +183,7 @@ int EvalMain(int argc, char** argv) {
   po.plan_mean = o.plan_mean;
   po.sample_noise = o.sample_noise;
   po.finger_mode = o.finger_mode;
+  po.action_smooth = o.action_smooth;
   po.chunk_exec = o.chunk_exec;
   po.replan_every = o.replan_every;
   const eval::AgentLoader trained = [po](const std::string& dir) {

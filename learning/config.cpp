@@ -102,6 +102,7 @@ void CommonFields(CommonConfig& c, std::vector<Field>& f) {
   D("max_target_m", c.max_target_m, 0.0, 10.0);
   D("sample_noise", c.sample_noise, 0.0, 10.0);
   I("finger_mode", c.finger_mode, 0, 1);
+  D("action_smooth", c.action_smooth, 0.0, 0.99);
   I("replan_every", c.replan_every, 1, 100000);
   I("chunk", c.chunk, 1, 64);
   I("chunk_exec", c.chunk_exec, 0, 64);

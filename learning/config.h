@@ -146,6 +146,10 @@ struct CommonConfig {
   // component's mean instead of a sample, while the pose is still sampled. A sampled finger target
   // flickers between open and closed on the approach and the fingers settle half-closed.
   int finger_mode = 0;
+  // Inference: action_smooth = a in [0, 1) executes an exponential moving average of the drawn
+  // position and finger targets, x_t = a x_(t-1) + (1 - a) sample_t (the orientation as drawn),
+  // which averages out the per-step sampling jitter. 0 = the samples as drawn.
+  double action_smooth = 0.0;
   // Inference: the recurrent state (and LMP's plan) is renewed every replan_every steps.
   int replan_every = 32;
   // Action chunks (MLP policies): with chunk = k > 1 the policy predicts the actions of the next k

@@ -151,6 +151,12 @@ class NetPolicy : public rollout::Policy {
         DenormalizeAction(x.data() + i * kActionDim, st, c, spec.range, queue_[static_cast<size_t>(i)].data());
     }
     robot::Action a = queue_[next_++];
+    const double smooth = opt_.action_smooth >= 0 ? opt_.action_smooth : c.action_smooth;
+    if (smooth > 0) {
+      if (t_ > 0)
+        for (int k : {0, 1, 2, kActionDim - 1}) a[k] = smooth * last_[k] + (1.0 - smooth) * a[k];
+      last_ = a;
+    }
     ++t_;
     if (c.max_target_m > 0) {
       const double d[3] = {a[0] - sv[0], a[1] - sv[1], a[2] - sv[2]};
@@ -171,6 +177,7 @@ class NetPolicy : public rollout::Policy {
   rollout::Goal goal_;
   torch::Tensor task_, goal_emb_, h_, z_;
   std::vector<std::array<float, kStateDim>> history_;  // vel_frames: the last vel_frames + 1 observations
+  robot::Action last_{};  // action_smooth: the previous executed target
   std::vector<robot::Action> queue_;  // the current chunk's drawn actions, executed from next_
   size_t next_ = 0;
   int64_t t_ = 0;

@@ -10,9 +10,10 @@
 #
 #   scripts/main_job.sh [--full] [--out DIR] [--threads N]
 #
-# default  ~30 minutes on 2 cores: 180 min of play, 100/10/10 expert demos per task, 15k updates for
-#          LMP and GCBC, 8k for Multitask BC, 2.5k per BC task, each model kept at its best
-#          closed-loop validation success (val split), robustness at 0, 0.1, ..., 0.4 m.
+# default  ~30 minutes on 2 cores: 180 min of play, 100/10/10 expert demos per task, 22.5k updates
+#          for LMP, 15k for GCBC, 8k for Multitask BC, 2.5k per BC task, each model kept at its best
+#          closed-loop validation success (val split; every 5k updates for LMP and GCBC), robustness
+#          at 0, 0.1, ..., 0.4 m.
 # --full   the paper-scale experiment: 180 min of play, 100/10/10 demos per task, 3 seeds of every
 #          method, robustness at 0, 0.05, ..., 0.4 m (4 methods: seed 1), and the data ablation
 #          (30/60/90/180 min).
@@ -49,17 +50,17 @@ B=build
 if [ $full -eq 1 ]; then
   out=${out:-runs/full}
   play_min=${PG_PLAY_MINUTES:-180}; demos=${PG_DEMOS:-100}; val=10; test=10
-  steps_lmp=${PG_STEPS_LMP:-15000}; steps_gcbc=${PG_STEPS_GCBC:-15000}; steps_bc=${PG_STEPS_BC:-2500}; steps_mtbc=${PG_STEPS_MTBC:-8000}
+  steps_lmp=${PG_STEPS_LMP:-22500}; steps_gcbc=${PG_STEPS_GCBC:-15000}; steps_bc=${PG_STEPS_BC:-2500}; steps_mtbc=${PG_STEPS_MTBC:-8000}
   seeds="1 2 3"; levels="0 0.05 0.1 0.15 0.2 0.25 0.3 0.35 0.4"; ablation="30 60 90 180"
 else
   out=${out:-runs/main}
   play_min=${PG_PLAY_MINUTES:-180}; demos=${PG_DEMOS:-100}; val=10; test=10
-  steps_lmp=${PG_STEPS_LMP:-15000}; steps_gcbc=${PG_STEPS_GCBC:-15000}; steps_bc=${PG_STEPS_BC:-2500}; steps_mtbc=${PG_STEPS_MTBC:-8000}
+  steps_lmp=${PG_STEPS_LMP:-22500}; steps_gcbc=${PG_STEPS_GCBC:-15000}; steps_bc=${PG_STEPS_BC:-2500}; steps_mtbc=${PG_STEPS_MTBC:-8000}
   seeds="1"; levels="0 0.1 0.2 0.3 0.4"; ablation=""
 fi
 # Closed-loop validation during training (pg-train --val-data: the expert set's val split, the
 # protocol of pg-eval): the weights with the best validation success are the model.
-val_every_play=${PG_VAL_EVERY_PLAY:-2500}; val_every_bc=${PG_VAL_EVERY_BC:-500}; val_every_mtbc=${PG_VAL_EVERY_MTBC:-2000}
+val_every_play=${PG_VAL_EVERY_PLAY:-5000}; val_every_bc=${PG_VAL_EVERY_BC:-500}; val_every_mtbc=${PG_VAL_EVERY_MTBC:-2000}
 mkdir -p "$out"
 # What the results depend on (not --threads: datasets, models and evaluations are the same for
 # every thread count). A stage is done only through its marker; other settings are refused.

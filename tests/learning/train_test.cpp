@@ -305,6 +305,36 @@ TEST_CASE("vel_frames: the policy reads how the arm moved over the last steps; w
   }
 }
 
+TEST_CASE("action_smooth and finger_mode: inference options act on the drawn targets as documented") {
+  Data& d = Shared();
+  const Run g = TrainTiny(d.dir.path, "smooth_gcbc", Method::kGcbc, d.play, 20);
+  rollout::Goal goal;
+  goal.has_obs = true;
+  goal.obs = TinyObs(0, 0.2);
+  auto run = [&](const PolicyOptions& o) {
+    auto p = LoadPolicies(g.dir, o)->Make();
+    p->Reset(goal, 7);
+    std::vector<robot::Action> a;
+    for (int t = 0; t < 12; ++t) a.push_back(p->Act(TinyObs(t, 0.005 * t)));
+    return a;
+  };
+  PolicyOptions raw_o, smooth_o, finger_o;
+  smooth_o.action_smooth = 0.5;
+  finger_o.finger_mode = 1;
+  const auto raw = run(raw_o), sm = run(smooth_o), fm = run(finger_o);
+  CHECK(sm[0][7] == raw[0][7]);
+  bool differs = false;
+  for (size_t t = 1; t < raw.size(); ++t) {
+    // The fingers (never clamped) are the average of the previous executed and the drawn target;
+    // the orientation is as drawn (the same RNG stream).
+    CHECK(sm[t][7] == Approx(0.5 * sm[t - 1][7] + 0.5 * raw[t][7]).margin(1e-12));
+    for (int k = 3; k < 6; ++k) CHECK(sm[t][k] == raw[t][k]);
+    differs = differs || fm[t][7] != raw[t][7];
+    for (int k = 0; k < 7; ++k) CHECK(fm[t][k] == raw[t][k]);  // only the fingers change
+  }
+  CHECK(differs);
+}
+
 TEST_CASE("Action chunks: k steps' labels are learned, a chunk is executed open loop for chunk_exec steps") {
   Data& d = Shared();
   const std::string keys = R"("chunk": 4, "chunk_exec": 3, "max_target_m": 0.0)";
