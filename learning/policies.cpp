@@ -79,14 +79,14 @@ class NetPolicy : public rollout::Policy {
     const NetSpec& spec = net_->spec();
     const CommonConfig& c = spec.config.common();
     const torch::Tensor f = ObsFeatures(net_, obs);
+    const auto sv = rollout::StateVector(obs);
     torch::Tensor fv = f;  // the policy's step input: the features, then the motion features
-    const int H = net_->spec().config.common().vel_frames;
+    const int H = c.vel_frames;
     if (H > 0) {
       // The motion over the last H observations (the first observation stands in for the steps
       // before it, as an episode's first state does in training).
-      const auto s = rollout::StateVector(obs);
       std::array<float, kStateDim> now{};
-      for (int k = 0; k < kStateDim; ++k) now[k] = static_cast<float>(s[k]);
+      for (int k = 0; k < kStateDim; ++k) now[k] = static_cast<float>(sv[k]);
       history_.push_back(now);
       const std::array<float, kStateDim>& past = history_[history_.size() > static_cast<size_t>(H) ? history_.size() - 1 - H : 0];
       float v[kVelDim];
@@ -111,7 +111,6 @@ class NetPolicy : public rollout::Policy {
       }
     }
     const int64_t K = c.chunk, exec = opt_.chunk_exec > 0 ? opt_.chunk_exec : c.chunk_exec > 0 ? c.chunk_exec : c.chunk;
-    const auto sv = rollout::StateVector(obs);
     if (next_ >= queue_.size()) {
       // A new chunk: K steps' mixtures from this observation; the first `exec` are drawn (in step
       // order, each step's 8 dimensions as one sample) and executed one per call.

@@ -10,7 +10,7 @@
 #
 #   scripts/main_job.sh [--full] [--out DIR] [--threads N]
 #
-# default  ~30 minutes on 2 cores: 180 min of play, 100/10/10 expert demos per task, 22.5k updates
+# default  30-36 minutes on 2 cores (35.5 at dfbffaf): 180 min of play, 100/10/10 expert demos per task, 22.5k updates
 #          for LMP, 15k for GCBC, 8k for Multitask BC, 2.5k per BC task, each model kept at its best
 #          closed-loop validation success (val split; every 5k updates for LMP and GCBC), robustness
 #          at 0, 0.1, ..., 0.4 m.
