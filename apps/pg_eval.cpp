@@ -98,6 +98,9 @@ int EvalMain(int argc, char** argv) {
   app.add_option("--action-smooth", o.action_smooth, "Learned policies: execute a moving average of the drawn "
                  "position and finger targets with this weight on the previous one (0 = as drawn; default: the model's action_smooth)")
       ->check(apps::Num(0.0, 0.99));
+  app.add_option("--max-target", o.max_target_m, "Learned policies: a position target further than this from the "
+                 "end effector is pulled in to it, metres (0 = never; default: the model's max_target_m, 0.1)")
+      ->check(apps::Num(0.0, 10.0));
   app.add_flag("--action-mode", o.action_mode, "Learned policies act with the mode of their action distribution "
                "instead of a sample");
   app.add_flag("--plan-mean", o.plan_mean, "Play-LMP uses the proposal's mean plan instead of a sample");
@@ -184,6 +187,7 @@ int EvalMain(int argc, char** argv) {
   po.sample_noise = o.sample_noise;
   po.finger_mode = o.finger_mode;
   po.action_smooth = o.action_smooth;
+  po.max_target_m = o.max_target_m;
   po.chunk_exec = o.chunk_exec;
   po.replan_every = o.replan_every;
   const eval::AgentLoader trained = [po](const std::string& dir) {

@@ -67,6 +67,11 @@ int TrainMain(int argc, char** argv) {
       ->capture_default_str()->check(apps::Int(0, 100000000));
   app.add_option("--val-per-task", val_per_task, "Instances per task (0 = all of the split)")->capture_default_str()
       ->check(apps::Int(0, 100000));
+  double val_stop = 0;
+  app.add_option("--val-stop", val_stop,
+                 "Stop a model once its validation success reaches this fraction (0 = never; e.g. 1 = all "
+                 "instances: the best weights cannot improve)")
+      ->capture_default_str()->check(CLI::Range(0.0, 1.0));
   app.add_option("--val-horizon", val_horizon, "Rollout horizon of validation, control steps")->capture_default_str()
       ->check(apps::Int(1, 100000));
   app.add_flag("--print-config", print_config, "Print the method's default config JSON and exit");
@@ -81,7 +86,7 @@ int TrainMain(int argc, char** argv) {
   if (!o.resume.empty())
     for (const char* name : {"--method", "--data", "--obs", "--steps", "--seed", "--threads", "--out", "--config",
                              "--checkpoint-every", "--tasks", "--val-data", "--val-split", "--val-every",
-                             "--val-per-task", "--val-horizon", "--print-config", "--paper"})
+                             "--val-per-task", "--val-horizon", "--val-stop", "--print-config", "--paper"})
       if (app.count(name) > 0)
         Fail(name, std::string("cannot be used with --resume (the run continues with the settings in ") + o.resume +
                        "/config.json)");
@@ -111,6 +116,7 @@ int TrainMain(int argc, char** argv) {
         val_every = v.at("every").get<int64_t>();
         val_per_task = v.at("per_task").get<int>();
         val_horizon = v.at("horizon").get<int64_t>();
+        val_stop = v.contains("stop") ? v.at("stop").get<double>() : 0.0;  // runs made before --val-stop
       }
     } catch (const nlohmann::json::exception& e) {
       Fail(o.resume + "/config.json", std::string("key 'validation': ") + e.what());
@@ -125,9 +131,10 @@ int TrainMain(int argc, char** argv) {
     validator = std::make_unique<eval::SplitValidator>(val_data, val_split, scene::DefaultScenePath(), val_per_task, eo);
     o.validate = [&](const rollout::PolicyFactory& f, const std::string& m, int task) { return validator->Success(f, m, task); };
     o.validate_every = val_every > 0 ? val_every : o.steps;
+    o.validate_stop = val_stop;
     o.validation_json = nlohmann::ordered_json{{"data", std::filesystem::absolute(val_data).string()},
                                                {"split", val_split}, {"every", o.validate_every},
-                                               {"per_task", val_per_task}, {"horizon", val_horizon},
+                                               {"per_task", val_per_task}, {"horizon", val_horizon}, {"stop", val_stop},
                                                {"instances", validator->instances()}}.dump();
   }
   learning::Train(o);

@@ -59,12 +59,14 @@ int main(int argc, char** argv) {
     rollout::EpisodeSpec ds = spec;
     ds.horizon = inst->demo_steps;
     const rollout::EpisodeResult d = rollout::RunEpisode(&env, &replay, ds);
-    std::printf("   t | rollout ee (mm)        target-ee (mm)       fing | demo ee (mm)           target-ee (mm)       fing\n");
+    std::printf("   t | rollout ee (mm)        target-ee (mm)       fing |  meas  block (mm)          | demo ee (mm)           target-ee (mm)       fing\n");
     for (int64_t t = 0; t < r.episode.num_samples; t += every) {
       const double* o = &r.episode.obs_state[t * 19];
       const double* a = &r.episode.actions[t * 8];
       std::printf("%4lld | %6.1f %6.1f %6.1f   %6.1f %6.1f %6.1f  %5.1f", static_cast<long long>(t), 1e3 * o[0], 1e3 * o[1],
                   1e3 * o[2], 1e3 * (a[0] - o[0]), 1e3 * (a[1] - o[1]), 1e3 * (a[2] - o[2]), 1e3 * a[6]);
+      // The measured fingers (the sum of both) and the block's position.
+      std::printf(" | %5.1f %6.1f %6.1f %6.1f", 1e3 * (o[6] + o[7]), 1e3 * o[8], 1e3 * o[9], 1e3 * o[10]);
       if (t < d.episode.num_samples) {
         const double* p = &d.episode.obs_state[t * 19];
         const double* b = &d.episode.actions[t * 8];

@@ -82,7 +82,7 @@ std::string ModelIdentity(const std::string& dir) {
 // whose identities differ (naming the key); threads, shard K and git may differ.
 const std::vector<std::string>& IdentityKeys() {
   static const std::vector<std::string> keys = {"command", "tasks_hash", "split", "seed", "horizon", "stop_on_success",
-                                     "action_mode", "plan_mean", "sample_noise", "finger_mode", "action_smooth", "chunk_exec", "replan_every", "only", "levels", "model_ids",
+                                     "action_mode", "plan_mean", "sample_noise", "finger_mode", "action_smooth", "max_target_m", "chunk_exec", "replan_every", "only", "levels", "model_ids",
                                      "instances", "jobs", "shards"};
   return keys;
 }
@@ -96,7 +96,8 @@ std::string ConfigJson(const EvalConfig& o, const std::vector<AgentInfo>& ms, co
                   (o.plan_mean ? "true" : "false") + ", \"sample_noise\": " +
                   (o.sample_noise >= 0 ? Num(o.sample_noise) : std::string("null")) + ", \"finger_mode\": " +
                   (o.finger_mode >= 0 ? std::to_string(o.finger_mode) : std::string("null")) + ", \"action_smooth\": " +
-                  (o.action_smooth >= 0 ? Num(o.action_smooth) : std::string("null")) + ", \"chunk_exec\": " +
+                  (o.action_smooth >= 0 ? Num(o.action_smooth) : std::string("null")) + ", \"max_target_m\": " +
+                  (o.max_target_m >= 0 ? Num(o.max_target_m) : std::string("null")) + ", \"chunk_exec\": " +
                   (o.chunk_exec > 0 ? std::to_string(o.chunk_exec) : std::string("null")) + ", \"replan_every\": " +
                   (o.replan_every > 0 ? std::to_string(o.replan_every) : std::string("null")) + ", \"only\": " + JsonString(o.only) +
                   ", \"levels\": [";

@@ -23,6 +23,7 @@ struct EvalConfig {
   double sample_noise = -1;                      // >= 0: overrides the models' sample_noise
   int finger_mode = -1;                          // >= 0: overrides the models' finger_mode
   double action_smooth = -1;                     // >= 0: overrides the models' action_smooth
+  double max_target_m = -1;                      // >= 0: overrides the models' max_target_m
   int chunk_exec = 0;                            // > 0: overrides the models' chunk_exec
   int replan_every = 0;                          // > 0: overrides Play-LMP's replan_every
   EvalOptions eval;                              // seed, horizon, levels, stop_on_success, shard, threads

@@ -100,6 +100,11 @@ struct CommonConfig {
   // buttons and lamps) during training. Labels stay the recorded absolute targets, so a perturbed
   // state learns to steer back to the demonstrated path instead of extrapolating (state models).
   double state_noise = 0.1;
+  // The scene's share of that noise (block pose, door, drawer): 1 = the same as the arm's; 0 = only
+  // the arm's features (its pose and fingers) are perturbed. In closed loop the arm drifts off the
+  // demonstrated path while the simulator reports the block exactly; the block's noise (about 2 cm
+  // at 0.1 standard deviations) blurs the block-gripper offset a grasp needs.
+  double object_noise = 1.0;
   // Action labels: with label_lead = H > 0 the pose part (6) of the label of step t is the
   // end-effector pose observed at step t + H (the episode's last pose near its end), the fingers
   // as recorded. The recorded targets trail the pose by a fraction of a bin (the servo's lag); the

@@ -324,10 +324,16 @@ torch::Tensor InputNoise(const NetSpec& spec, int64_t B, int64_t P, Rng& rng) {
   // Buttons and lamps (six features after door and drawer) get none; rot_features 2 appends six
   // continuous relative features after them.
   const int discrete_begin = (c.rot_features ? 28 : kStateDim) - 6, discrete_end = discrete_begin + 6;
+  // The scene's features (everything after the arm's: the block, door, drawer, the relative
+  // features; motion features stay the arm's) get object_noise times as much.
+  const int arm = ProprioDim(c), feat = FeatureDim(c);
   std::vector<float> v(static_cast<size_t>(B * P * F), 0.0f);
   for (int64_t i = 0; i < B * P; ++i)
     for (int k = 0; k < F; ++k)
-      if (k < discrete_begin || k >= discrete_end) v[i * F + k] = static_cast<float>(c.state_noise * rng.Normal());
+      if (k < discrete_begin || k >= discrete_end) {
+        const double scale = k >= arm && k < feat ? c.object_noise : 1.0;
+        v[i * F + k] = static_cast<float>(c.state_noise * scale * rng.Normal());
+      }
   return torch::from_blob(v.data(), {B, P, F}).clone();
 }
 

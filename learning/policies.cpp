@@ -157,11 +157,12 @@ class NetPolicy : public rollout::Policy {
       last_ = a;
     }
     ++t_;
-    if (c.max_target_m > 0) {
+    const double max_target = opt_.max_target_m >= 0 ? opt_.max_target_m : c.max_target_m;
+    if (max_target > 0) {
       const double d[3] = {a[0] - sv[0], a[1] - sv[1], a[2] - sv[2]};
       const double n = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-      if (n > c.max_target_m)
-        for (int k = 0; k < 3; ++k) a[k] = sv[k] + d[k] * (c.max_target_m / n);
+      if (n > max_target)
+        for (int k = 0; k < 3; ++k) a[k] = sv[k] + d[k] * (max_target / n);
     }
     return a;
   }

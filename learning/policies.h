@@ -27,6 +27,7 @@ struct PolicyOptions {
   int chunk_exec = 0;        // > 0: overrides the model's chunk_exec (at most its chunk)
   int finger_mode = -1;      // >= 0: overrides the model's finger_mode (learning/config.h)
   double action_smooth = -1; // >= 0: overrides the model's action_smooth
+  double max_target_m = -1;  // >= 0: overrides the model's max_target_m (0 = no clamp)
 };
 
 // `dir` is a run directory of pg-train (or a bc task's subdirectory). Throws a one-line pg::Error

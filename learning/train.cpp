@@ -304,7 +304,8 @@ void TrainOne(const Job& job, const AnyConfig& config, ObsKind obs, const TrainD
   int n_avg = 0;
   double sum_loss = 0, sum_nll = 0, sum_kl = 0;
   net->train();
-  while (step < steps) {
+  const bool stopping = validating && opts.validate_stop > 0;
+  while (step < steps && !(stopping && best >= opts.validate_stop)) {
     const Drawn d = Draw(train, sampler, rng, spec, events.steps > 0 ? &events : nullptr,
                          swap_index.steps > 0 ? &swap_index : nullptr);
     opt.lr = LrAt(c, step + 1, steps);
@@ -321,8 +322,9 @@ void TrainOne(const Job& job, const AnyConfig& config, ObsKind obs, const TrainD
     double vs = NAN;
     if (validating && (step % opts.validate_every == 0 || step == steps)) {
       vs = validate();
-      if (!quiet) std::fprintf(stderr, "%s: step %lld closed-loop val success %.1f%% (best %.1f%%)\n", job.label.c_str(),
-                               static_cast<long long>(step), 100 * vs, 100 * best);
+      if (!quiet) std::fprintf(stderr, "%s: step %lld closed-loop val success %.1f%% (best %.1f%%)%s\n", job.label.c_str(),
+                               static_cast<long long>(step), 100 * vs, 100 * best,
+                               stopping && best >= opts.validate_stop && step < steps ? ": reached --val-stop, stopping" : "");
     }
     if (step % c.log_every == 0 || step == steps || std::isfinite(vl) || std::isfinite(vs)) {
       loss_avg = sum_loss / n_avg;

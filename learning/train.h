@@ -38,6 +38,10 @@ struct TrainOptions {
   // earliest on ties) become DIR/model.pt; the last ones are kept in DIR/last/, the best in DIR/best/.
   std::function<double(const rollout::PolicyFactory&, const std::string& method, int task)> validate;
   int64_t validate_every = 0;
+  // > 0: a model stops training once its validation success reaches this (0..1]. Its model.pt is
+  // then what the full schedule would have kept as best whenever the full schedule's best is that
+  // first validation to reach it (the earliest weights win ties): only DIR/last/ differs.
+  double validate_stop = 0;
   std::string validation_json;  // recorded in config.json as "validation" (JSON text; empty = null)
 };
 

@@ -305,7 +305,7 @@ TEST_CASE("vel_frames: the policy reads how the arm moved over the last steps; w
   }
 }
 
-TEST_CASE("action_smooth and finger_mode: inference options act on the drawn targets as documented") {
+TEST_CASE("action_smooth, finger_mode and max_target_m: inference options act on the drawn targets as documented") {
   Data& d = Shared();
   const Run g = TrainTiny(d.dir.path, "smooth_gcbc", Method::kGcbc, d.play, 20);
   rollout::Goal goal;
@@ -333,6 +333,32 @@ TEST_CASE("action_smooth and finger_mode: inference options act on the drawn tar
     for (int k = 0; k < 7; ++k) CHECK(fm[t][k] == raw[t][k]);  // only the fingers change
   }
   CHECK(differs);
+  // max_target_m: the position target is pulled in to that distance from the observed end
+  // effector along the same direction; 0 = never clamped; the rest of the action as drawn.
+  PolicyOptions tight_o, free_o;
+  tight_o.max_target_m = 0.002;
+  free_o.max_target_m = 0.0;
+  const auto tight = run(tight_o), loose = run(free_o);
+  bool clamped = false;
+  for (size_t t = 0; t < raw.size(); ++t) {
+    const auto o = TinyObs(static_cast<int64_t>(t), 0.005 * t).state;
+    double n = 0, nl = 0, dot = 0;
+    for (int k = 0; k < 3; ++k) {
+      n += (tight[t][k] - o[k]) * (tight[t][k] - o[k]);
+      nl += (loose[t][k] - o[k]) * (loose[t][k] - o[k]);
+      dot += (tight[t][k] - o[k]) * (loose[t][k] - o[k]);
+    }
+    n = std::sqrt(n);
+    nl = std::sqrt(nl);
+    CHECK(n <= 0.002 + 1e-12);
+    if (nl > 0.002) {
+      clamped = true;
+      CHECK(n == Approx(0.002).margin(1e-12));
+      CHECK(dot == Approx(n * nl).epsilon(1e-9));  // the same direction
+    }
+    for (int k = 3; k < kActionDim; ++k) CHECK(tight[t][k] == loose[t][k]);
+  }
+  CHECK(clamped);
 }
 
 TEST_CASE("Action chunks: k steps' labels are learned, a chunk is executed open loop for chunk_exec steps") {
@@ -488,6 +514,57 @@ TEST_CASE("Closed-loop validation during training keeps the best-validated weigh
   LoadPolicies(o.out);  // the selected model loads
 }
 
+TEST_CASE("validate_stop: training stops at the first validation that reaches it, with the full schedule's model") {
+  Data& d = Shared();
+  const std::string cfg = (d.dir.path / "valstop.json").string();
+  test::WriteBytes(cfg, TinyConfig(Method::kGcbc));
+  auto options = [&](const std::string& name, double stop, int* calls) {
+    TrainOptions o;
+    o.method = Method::kGcbc;
+    o.data = d.play;
+    o.steps = 40;
+    o.threads = 1;
+    o.out = (d.dir.path / name).string();
+    o.config_path = cfg;
+    o.checkpoint_every = 0;
+    o.quiet = true;
+    o.validate_every = 10;
+    o.validate_stop = stop;
+    // 0.5, 1.0, 1.0, 0.7: the full schedule keeps step 20 (the earliest of the ties).
+    o.validate = [calls](const rollout::PolicyFactory&, const std::string&, int) {
+      const double s[] = {0.5, 1.0, 1.0, 0.7};
+      return s[(*calls)++];
+    };
+    return o;
+  };
+  int full_calls = 0, stop_calls = 0;
+  const TrainOptions full = options("valstop_full", 0.0, &full_calls);
+  const TrainOptions stop = options("valstop_stop", 1.0, &stop_calls);
+  Train(full);
+  Train(stop);
+  CHECK(full_calls == 4);
+  CHECK(stop_calls == 2);  // stopped at step 20
+  CHECK(test::ReadBytes(stop.out + "/model.pt") == test::ReadBytes(full.out + "/model.pt"));
+  CHECK(test::ReadBytes(stop.out + "/best/score.json") == test::ReadBytes(full.out + "/best/score.json"));
+  const auto m = ReadMetricsCsv(test::ReadBytes(stop.out + "/metrics.csv"));
+  REQUIRE(!m.empty());
+  CHECK(m.back().step == 20);
+  // Training again into the stopped run (as --resume does) finds the model finished: no more validations.
+  TrainOptions again = options("", 1.0, &stop_calls);
+  again.resume = stop.out;
+  Train(again);
+  CHECK(stop_calls == 2);
+  // A stop that is never reached changes nothing.
+  int never_calls = 0;
+  const TrainOptions never = options("valstop_never", 1.0, &never_calls);
+  const_cast<TrainOptions&>(never).validate = [&never_calls](const rollout::PolicyFactory&, const std::string&, int) {
+    const double s[] = {0.5, 0.9, 0.9, 0.7};
+    return s[never_calls++];
+  };
+  Train(never);
+  CHECK(never_calls == 4);
+}
+
 TEST_CASE("Memory estimate: the parameter count is the network's, the default configs fit in a few hundred MB") {
   for (Method m : {Method::kLmp, Method::kGcbc, Method::kBc, Method::kMtbc}) {
     for (ObsKind obs : {ObsKind::kState, ObsKind::kRgb}) {
@@ -516,4 +593,42 @@ TEST_CASE("Memory estimate: the parameter count is the network's, the default co
       }
     }
   }
+}
+
+TEST_CASE("object_noise scales the input noise of the scene's features only, on the same random stream") {
+  NetSpec spec;
+  spec.config = DefaultConfig(Method::kGcbc);
+  spec.obs = ObsKind::kState;
+  const int F = FeatureDim(spec.config.common()), arm = ProprioDim(spec.config.common());
+  REQUIRE(F == 28);
+  REQUIRE(arm == 11);
+  auto draw = [&](double object_noise, uint64_t* next) {
+    spec.config.common().object_noise = object_noise;
+    Rng rng(5);
+    const torch::Tensor n = InputNoise(spec, 16, 2, rng).reshape({-1, F});
+    *next = rng.NextU64();
+    return n;
+  };
+  uint64_t n1 = 0, n0 = 0, nh = 0;
+  const torch::Tensor full = draw(1.0, &n1), none = draw(0.0, &n0), half = draw(0.5, &nh);
+  CHECK(n1 == n0);
+  CHECK(n1 == nh);
+  const auto a = full.accessor<float, 2>(), b = none.accessor<float, 2>(), h = half.accessor<float, 2>();
+  bool scene_noisy = false;
+  for (int64_t i = 0; i < full.size(0); ++i)
+    for (int k = 0; k < F; ++k) {
+      const bool discrete = k >= F - 6;  // buttons and lamps: never noised
+      if (discrete) {
+        CHECK(a[i][k] == 0.0f);
+        CHECK(b[i][k] == 0.0f);
+      } else if (k < arm) {
+        CHECK(b[i][k] == a[i][k]);  // the arm's noise is unchanged
+        CHECK(h[i][k] == a[i][k]);
+      } else {
+        scene_noisy = scene_noisy || a[i][k] != 0.0f;
+        CHECK(b[i][k] == 0.0f);
+        CHECK(h[i][k] == Approx(0.5 * a[i][k]).margin(1e-6));
+      }
+    }
+  CHECK(scene_noisy);
 }
