@@ -155,6 +155,10 @@ AnyConfig DefaultConfig(Method m) {
     // 43% with 256 units at 30k (docs/learning.md, "Scale on the chained plans"). bc and mtbc keep
     // 256, the size their figures were measured with.
     c.common().policy_hidden = 512;
+    // GCBC: input noise on the arm only (object_noise 0). Validation success (all 10 instances per
+    // task) 69.4 / 73.3% on seeds 1 / 2 against 59.4 / 57.2% with the scene noised as well
+    // (docs/learning.md, "The scene's input noise"); LMP did not gain (seed 1: 71.1 against 76.7).
+    if (m == Method::kGcbc) c.common().object_noise = 0.0;
   } else {
     // No goal: a window of 2 is a uniformly drawn step (and the one after it).
     c.common().kappa_low = 2;

@@ -11,9 +11,10 @@
 #   scripts/main_job.sh [--full] [--out DIR] [--threads N]
 #
 # default  30-36 minutes on 2 cores (35.5 at dfbffaf): 180 min of play, 100/10/10 expert demos per task, 22.5k updates
-#          for LMP, 15k for GCBC, 8k for Multitask BC, 2.5k per BC task, each model kept at its best
-#          closed-loop validation success (val split; every 5k updates for LMP and GCBC), robustness
-#          at 0, 0.1, ..., 0.4 m.
+#          for LMP, 15k for GCBC, 5k for Multitask BC, up to 2.5k per BC task (a task stops once all
+#          10 of its validation instances succeed), each model kept at its best closed-loop
+#          validation success (val split; every 5k updates for LMP and GCBC), robustness at 0, 0.1,
+#          ..., 0.4 m.
 # --full   the paper-scale experiment: 180 min of play, 100/10/10 demos per task, 3 seeds of every
 #          method, robustness at 0, 0.05, ..., 0.4 m (4 methods: seed 1), and the data ablation
 #          (30/60/90/180 min).
@@ -41,7 +42,7 @@ while [ $# -gt 0 ]; do
     --full) full=1 ;;
     --out) out="$2"; shift ;;
     --threads) threads="$2"; shift ;;
-    -h|--help) sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "main_job.sh: error: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift
@@ -50,12 +51,12 @@ B=build
 if [ $full -eq 1 ]; then
   out=${out:-runs/full}
   play_min=${PG_PLAY_MINUTES:-180}; demos=${PG_DEMOS:-100}; val=10; test=10
-  steps_lmp=${PG_STEPS_LMP:-22500}; steps_gcbc=${PG_STEPS_GCBC:-15000}; steps_bc=${PG_STEPS_BC:-2500}; steps_mtbc=${PG_STEPS_MTBC:-8000}
+  steps_lmp=${PG_STEPS_LMP:-22500}; steps_gcbc=${PG_STEPS_GCBC:-15000}; steps_bc=${PG_STEPS_BC:-2500}; steps_mtbc=${PG_STEPS_MTBC:-5000}
   seeds="1 2 3"; levels="0 0.05 0.1 0.15 0.2 0.25 0.3 0.35 0.4"; ablation="30 60 90 180"
 else
   out=${out:-runs/main}
   play_min=${PG_PLAY_MINUTES:-180}; demos=${PG_DEMOS:-100}; val=10; test=10
-  steps_lmp=${PG_STEPS_LMP:-22500}; steps_gcbc=${PG_STEPS_GCBC:-15000}; steps_bc=${PG_STEPS_BC:-2500}; steps_mtbc=${PG_STEPS_MTBC:-8000}
+  steps_lmp=${PG_STEPS_LMP:-22500}; steps_gcbc=${PG_STEPS_GCBC:-15000}; steps_bc=${PG_STEPS_BC:-2500}; steps_mtbc=${PG_STEPS_MTBC:-5000}
   seeds="1"; levels="0 0.1 0.2 0.3 0.4"; ablation=""
 fi
 # Closed-loop validation during training (pg-train --val-data: the expert set's val split, the
@@ -107,16 +108,18 @@ done_mark collect_expert || { run $B/pg-collect expert --demos "$demos" --val "$
 # an LMP step took 123 ms on 1 thread, 112 ms on 2). A model is
 # reproducible from its seed and thread count, so the lane layout never changes a result.
 train_cmd() {  # method data steps seed dir: the command that trains (or resumes) one model
-  local dir="$5" every per
+  local dir="$5" every per stop=""
   case "$1" in
     lmp|gcbc) every=$val_every_play; per=5 ;;
-    bc) every=$val_every_bc; per=$val ;;
+    # A BC task stops once all its validation instances succeed: its best weights cannot improve
+    # (the earliest of equal scores is kept), so its model is the full schedule's.
+    bc) every=$val_every_bc; per=$val; stop=" --val-stop 1" ;;
     *) every=$val_every_mtbc; per=5 ;;
   esac
   if [ -f "$dir/config.json" ]; then
     echo "$B/pg-train --resume $dir"
   else
-    echo "$B/pg-train --method $1 --data $2 --steps $3 --seed $4 --threads 1 --checkpoint-every 500 --out $dir --val-data $out/expert.h5 --val-every $every --val-per-task $per"
+    echo "$B/pg-train --method $1 --data $2 --steps $3 --seed $4 --threads 1 --checkpoint-every 500 --out $dir --val-data $out/expert.h5 --val-every $every --val-per-task $per$stop"
   fi
 }
 queue=()

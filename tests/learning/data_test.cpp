@@ -84,6 +84,9 @@ TEST_CASE("Configs: round trip, unknown keys, ranges and types fail in one line 
   // Every method floors the normaliser's standard deviations at 0.05 (docs/learning.md, "The
   // normaliser's floor"): 0.01 let near-constant columns of one task's demos blow up in closed loop.
   for (Method m : {Method::kLmp, Method::kGcbc, Method::kBc, Method::kMtbc}) CHECK(DefaultConfig(m).common().std_floor == 0.05);
+  // GCBC's input noise is on the arm only ("The scene's input noise"); the others noise the scene too.
+  for (Method m : {Method::kLmp, Method::kBc, Method::kMtbc}) CHECK(DefaultConfig(m).common().object_noise == 1.0);
+  CHECK(DefaultConfig(Method::kGcbc).common().object_noise == 0.0);
   auto err = [](Method m, const std::string& text) {
     try {
       ParseConfig(m, text, "bad.json");
