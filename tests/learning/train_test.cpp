@@ -556,8 +556,8 @@ TEST_CASE("validate_stop: training stops at the first validation that reaches it
   CHECK(stop_calls == 2);
   // A stop that is never reached changes nothing.
   int never_calls = 0;
-  const TrainOptions never = options("valstop_never", 1.0, &never_calls);
-  const_cast<TrainOptions&>(never).validate = [&never_calls](const rollout::PolicyFactory&, const std::string&, int) {
+  TrainOptions never = options("valstop_never", 1.0, &never_calls);
+  never.validate = [&never_calls](const rollout::PolicyFactory&, const std::string&, int) {
     const double s[] = {0.5, 0.9, 0.9, 0.7};
     return s[never_calls++];
   };
