@@ -22,7 +22,7 @@ STATE_DIM, ACTION_DIM, PROPRIO_DIM, NUM_TASKS = 22, 8, 8, 18
 def feature_dims(c):
     """(feature size, proprioceptive feature size) of learning/data.h Featurize."""
     rf = c.get("rot_features", 0)
-    return (34 if rf == 2 else 28, 11) if rf else (STATE_DIM, PROPRIO_DIM)
+    return ({2: 34, 3: 31}.get(rf, 28), 11) if rf else (STATE_DIM, PROPRIO_DIM)
 
 
 def featurize(state, c):
@@ -45,6 +45,8 @@ def featurize(state, c):
         c2 = torch.linalg.cross(c0, c1)
         rel = torch.cat([d, (c0 * d).sum(-1, keepdim=True), (c1 * d).sum(-1, keepdim=True), (c2 * d).sum(-1, keepdim=True)], -1)
         out = torch.cat([out, rel.float()], -1)
+    elif c.get("rot_features", 0) == 3:
+        out = torch.cat([out, (s[..., 8:11] - s[..., 0:3]).float()], -1)
     return out
 
 

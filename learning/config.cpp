@@ -88,7 +88,7 @@ void CommonFields(CommonConfig& c, std::vector<Field>& f) {
   I("mixtures", c.mixtures, 1, 64);
   I("bins", c.bins, 2, 65536);
   D("log_scale_min", c.log_scale_min, -20.0, 0.0);
-  I("rot_features", c.rot_features, 0, 2);
+  I("rot_features", c.rot_features, 0, 3);
   D("std_floor", c.std_floor, 0.0, 10.0);
   D("state_noise", c.state_noise, 0.0, 10.0);
   D("object_noise", c.object_noise, 0.0, 10.0);

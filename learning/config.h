@@ -93,6 +93,9 @@ struct CommonConfig {
   // metres of finger opening). At 0.01 the gripper's rotation entries in one task's demos sat at the
   // floor, so a 3-degree tilt (0.05) read as 5 standard deviations, and per-task BC answered with
   // targets 70 mm the wrong way (push_blue: a 6-step cycle in place; docs/learning.md).
+  // 2 appends the block relative to the gripper in the world and the block's frame (34 values,
+  // independent input noise); 3 appends it in the world frame only (31 values), its input noise the
+  // difference of the block's and the gripper's noise in metres.
   int rot_features = 1;
   double std_floor = 0.05;
   // Input noise: the policy's state input (not its goal, not the label) gets Gaussian noise of

@@ -120,7 +120,9 @@ TrainData LoadTrainData(const std::string& path, Method method, ObsKind obs, int
   return td;
 }
 
-int FeatureDim(const CommonConfig& c) { return c.rot_features == 2 ? 34 : c.rot_features ? 28 : kStateDim; }
+int FeatureDim(const CommonConfig& c) {
+  return c.rot_features == 2 ? 34 : c.rot_features == 3 ? 31 : c.rot_features ? 28 : kStateDim;
+}
 int ProprioDim(const CommonConfig& c) { return c.rot_features ? 11 : kProprioDim; }
 int VelDim(const CommonConfig& c) { return c.vel_frames > 0 ? kVelDim : 0; }
 
@@ -291,6 +293,10 @@ void Featurize(const float* s, const CommonConfig& c, float* out) {
     out[31] = static_cast<float>(c0[0] * d[0] + c0[1] * d[1] + c0[2] * d[2]);
     out[32] = static_cast<float>(c1[0] * d[0] + c1[1] * d[1] + c1[2] * d[2]);
     out[33] = static_cast<float>(c2[0] * d[0] + c2[1] * d[1] + c2[2] * d[2]);
+  } else if (c.rot_features == 3) {
+    // The block relative to the gripper in the world frame only (its input noise is the arm's and
+    // the block's own noise seen through the difference: InputNoise).
+    for (int i = 0; i < 3; ++i) out[28 + i] = static_cast<float>(double(s[8 + i]) - s[i]);
   }
 }
 

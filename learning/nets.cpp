@@ -322,7 +322,7 @@ torch::Tensor InputNoise(const NetSpec& spec, int64_t B, int64_t P, Rng& rng) {
   if (c.state_noise <= 0 || spec.obs != ObsKind::kState) return torch::Tensor();
   const int F = FeatureDim(c) + VelDim(c);
   // Buttons and lamps (six features after door and drawer) get none; rot_features 2 appends six
-  // continuous relative features after them.
+  // continuous relative features after them, rot_features 3 three.
   const int discrete_begin = (c.rot_features ? 28 : kStateDim) - 6, discrete_end = discrete_begin + 6;
   // The scene's features (everything after the arm's: the block, door, drawer, the relative
   // features; motion features stay the arm's) get object_noise times as much.
@@ -332,8 +332,19 @@ torch::Tensor InputNoise(const NetSpec& spec, int64_t B, int64_t P, Rng& rng) {
     for (int k = 0; k < F; ++k)
       if (k < discrete_begin || k >= discrete_end) {
         const double scale = k >= arm && k < feat ? c.object_noise : 1.0;
+        // rot_features 3: the relative features (block - gripper) are not drawn but follow from
+        // the gripper's and the block's noise, in metres, so that the three stay consistent.
+        if (c.rot_features == 3 && k >= 28 && k < 31) continue;
         v[i * F + k] = static_cast<float>(c.state_noise * scale * rng.Normal());
       }
+  if (c.rot_features == 3) {
+    const auto& sd = spec.norm.std;
+    for (int64_t i = 0; i < B * P; ++i)
+      for (int a = 0; a < 3; ++a) {
+        const double metres = double(v[i * F + 11 + a]) * sd[11 + a] - double(v[i * F + a]) * sd[a];
+        v[i * F + 28 + a] = static_cast<float>(metres / sd[28 + a]);
+      }
+  }
   return torch::from_blob(v.data(), {B, P, F}).clone();
 }
 

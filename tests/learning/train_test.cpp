@@ -632,3 +632,31 @@ TEST_CASE("object_noise scales the input noise of the scene's features only, on 
     }
   CHECK(scene_noisy);
 }
+
+TEST_CASE("rot_features 3: the relative features' input noise is the block's minus the gripper's, in metres") {
+  for (double object_noise : {0.0, 1.0}) {
+    NetSpec spec;
+    spec.config = DefaultConfig(Method::kLmp);
+    spec.config.common().rot_features = 3;
+    spec.config.common().object_noise = object_noise;
+    spec.obs = ObsKind::kState;
+    const int F = FeatureDim(spec.config.common());
+    REQUIRE(F == 31);
+    spec.norm.mean.assign(F, 0.0f);
+    spec.norm.std.resize(F);
+    for (int k = 0; k < F; ++k) spec.norm.std[k] = 0.05f + 0.01f * k;  // distinct per feature
+    Rng rng(9);
+    const torch::Tensor n = InputNoise(spec, 32, 1, rng).reshape({-1, F});
+    const auto a = n.accessor<float, 2>();
+    const auto& sd = spec.norm.std;
+    bool rel_noisy = false;
+    for (int64_t i = 0; i < n.size(0); ++i)
+      for (int d = 0; d < 3; ++d) {
+        const double metres = double(a[i][11 + d]) * sd[11 + d] - double(a[i][d]) * sd[d];
+        CHECK(double(a[i][28 + d]) * sd[28 + d] == Approx(metres).margin(1e-6));
+        if (object_noise == 0.0) CHECK(a[i][11 + d] == 0.0f);  // then it is minus the gripper's alone
+        rel_noisy = rel_noisy || a[i][28 + d] != 0.0f;
+      }
+    CHECK(rel_noisy);
+  }
+}
