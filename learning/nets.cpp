@@ -328,7 +328,9 @@ torch::Tensor InputNoise(const NetSpec& spec, int64_t B, int64_t P, Rng& rng) {
   // features; motion features stay the arm's) get object_noise times as much.
   const int arm = ProprioDim(c), feat = FeatureDim(c);
   std::vector<float> v(static_cast<size_t>(B * P * F), 0.0f);
-  for (int64_t i = 0; i < B * P; ++i)
+  for (int64_t i = 0; i < B * P; ++i) {
+    // noise_prob < 1: this sample stays clean with probability 1 - noise_prob (no draw at 1).
+    if (c.noise_prob < 1.0 && rng.Uniform(0.0, 1.0) >= c.noise_prob) continue;
     for (int k = 0; k < F; ++k)
       if (k < discrete_begin || k >= discrete_end) {
         const double scale = k >= arm && k < feat ? c.object_noise : 1.0;
@@ -337,6 +339,7 @@ torch::Tensor InputNoise(const NetSpec& spec, int64_t B, int64_t P, Rng& rng) {
         if (c.rot_features == 3 && k >= 28 && k < 31) continue;
         v[i * F + k] = static_cast<float>(c.state_noise * scale * rng.Normal());
       }
+  }
   if (c.rot_features == 3) {
     const auto& sd = spec.norm.std;
     for (int64_t i = 0; i < B * P; ++i)

@@ -660,3 +660,27 @@ TEST_CASE("rot_features 3: the relative features' input noise is the block's min
     CHECK(rel_noisy);
   }
 }
+
+TEST_CASE("noise_prob: a share of the samples gets the input noise, the rest stay clean") {
+  NetSpec spec;
+  spec.config = DefaultConfig(Method::kLmp);
+  spec.obs = ObsKind::kState;
+  const int F = FeatureDim(spec.config.common());
+  auto rows = [&](double p) {
+    spec.config.common().noise_prob = p;
+    Rng rng(3);
+    const torch::Tensor n = InputNoise(spec, 200, 2, rng).reshape({-1, F});
+    int clean = 0;
+    for (int64_t i = 0; i < n.size(0); ++i) {
+      const int nonzero = n[i].ne(0).sum().item<int>();
+      CHECK((nonzero == 0 || nonzero == F - 6));  // a sample is noised on every continuous feature or on none
+      clean += nonzero == 0;
+    }
+    return clean;
+  };
+  CHECK(rows(1.0) == 0);
+  const int half = rows(0.5);
+  CHECK(half > 150);  // of 400: about 200
+  CHECK(half < 250);
+  CHECK(rows(0.0) == 400);
+}
