@@ -132,9 +132,20 @@ class NetPolicy : public rollout::Policy {
                  m.log_scales.reshape({K * kActionDim, -1}).contiguous()};
         ModlSample(all, c.bins, c.log_scale_min, rng_, opt_.action_mode, x.data(), noise, true);
       } else {
+        const int n = opt_.action_mode ? 1 : std::max(1, opt_.action_samples);
+        std::vector<double> y(kActionDim);
+        const double step = 2.0 / (c.bins - 1);
         for (int64_t i = 0; i < exec; ++i) {
           Modl one{lg[i].contiguous(), mu[i].contiguous(), ls[i].contiguous()};
-          ModlSample(one, c.bins, c.log_scale_min, rng_, opt_.action_mode, x.data() + i * kActionDim, noise);
+          double* xi = x.data() + i * kActionDim;
+          ModlSample(one, c.bins, c.log_scale_min, rng_, opt_.action_mode, xi, noise);
+          if (n == 1) continue;
+          // action_samples > 1: the mean of n draws, rounded to a bin.
+          for (int s = 1; s < n; ++s) {
+            ModlSample(one, c.bins, c.log_scale_min, rng_, false, y.data(), noise);
+            for (int d = 0; d < kActionDim; ++d) xi[d] += y[d];
+          }
+          for (int d = 0; d < kActionDim; ++d) xi[d] = std::round((xi[d] / n + 1.0) / step) * step - 1.0;
         }
       }
       if (opt_.finger_mode >= 0 ? opt_.finger_mode : c.finger_mode) {

@@ -361,6 +361,37 @@ TEST_CASE("action_smooth, finger_mode and max_target_m: inference options act on
   CHECK(clamped);
 }
 
+TEST_CASE("action_samples: the mean of n draws is repeatable per seed and spreads less across seeds than one draw") {
+  Data& d = Shared();
+  const Run g = TrainTiny(d.dir.path, "samples_gcbc", Method::kGcbc, d.play, 20);
+  rollout::Goal goal;
+  goal.has_obs = true;
+  goal.obs = TinyObs(0, 0.2);
+  auto first = [&](int n, uint64_t seed) {
+    PolicyOptions o;
+    o.action_samples = n;
+    o.max_target_m = 0.0;
+    auto p = LoadPolicies(g.dir, o)->Make();
+    p->Reset(goal, seed);
+    return p->Act(TinyObs(0, 0.0));
+  };
+  CHECK(static_cast<bool>(first(8, 3) == first(8, 3)));
+  auto spread = [&](int n) {
+    double sum = 0, sq = 0;
+    const int seeds = 40;
+    for (int s = 0; s < seeds; ++s) {
+      const double x = first(n, 100 + s)[0];
+      sum += x;
+      sq += x * x;
+    }
+    return sq / seeds - (sum / seeds) * (sum / seeds);
+  };
+  const double one = spread(1), many = spread(16);
+  INFO("variance of x over seeds: 1 sample " << one << ", mean of 16 " << many);
+  CHECK(one > 0.0);
+  CHECK(many < one / 4);
+}
+
 TEST_CASE("Action chunks: k steps' labels are learned, a chunk is executed open loop for chunk_exec steps") {
   Data& d = Shared();
   const std::string keys = R"("chunk": 4, "chunk_exec": 3, "max_target_m": 0.0)";
