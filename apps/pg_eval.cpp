@@ -108,6 +108,8 @@ int EvalMain(int argc, char** argv) {
                  "actions of each chunk before drawing the next (default: the model's chunk_exec)")->check(apps::Int(1, 64));
   app.add_option("--action-samples", o.action_samples, "Learned policies: execute the mean of this many independent "
                  "samples of the action distribution, per dimension (1 = one sample)")->capture_default_str()->check(apps::Int(1, 1000));
+  app.add_option("--target-gain", o.target_gain, "Learned policies: scale the drawn position target's offset from the "
+                 "end effector by this (before --max-target; kept inside the action bounds)")->capture_default_str()->check(apps::Num(0.0, 10.0));
   app.add_option("--replan-every", o.replan_every, "Play-LMP: draw a new plan from the proposal every this many steps "
                  "(default: the model's replan_every)")->check(apps::Int(1, 100000));
   app.add_option("--scene", o.scene, "Scene file")->capture_default_str();
@@ -193,6 +195,7 @@ int EvalMain(int argc, char** argv) {
   po.chunk_exec = o.chunk_exec;
   po.replan_every = o.replan_every;
   po.action_samples = o.action_samples;
+  po.target_gain = o.target_gain;
   const eval::AgentLoader trained = [po](const std::string& dir) {
     learning::TrainedRun r = learning::LoadTrainedRun(dir, po);
     return eval::TrainedAgent(dir, r.method, r.obs, r.image_size, r.train_seed, std::move(r.factory));

@@ -2,6 +2,7 @@
 
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <filesystem>
@@ -168,6 +169,10 @@ class NetPolicy : public rollout::Policy {
       last_ = a;
     }
     ++t_;
+    if (opt_.target_gain != 1.0) {
+      const robot::ActionBounds& b = robot::Bounds();
+      for (int k = 0; k < 3; ++k) a[k] = std::clamp(sv[k] + opt_.target_gain * (a[k] - sv[k]), b.lo[k], b.hi[k]);
+    }
     const double max_target = opt_.max_target_m >= 0 ? opt_.max_target_m : c.max_target_m;
     if (max_target > 0) {
       const double d[3] = {a[0] - sv[0], a[1] - sv[1], a[2] - sv[2]};

@@ -359,6 +359,19 @@ TEST_CASE("action_smooth, finger_mode and max_target_m: inference options act on
     for (int k = 3; k < kActionDim; ++k) CHECK(tight[t][k] == loose[t][k]);
   }
   CHECK(clamped);
+  // target_gain: the position target's offset from the observed end effector is scaled (inside
+  // robot::Bounds()); the same draws, so everything else is as drawn.
+  PolicyOptions gain_o;
+  gain_o.target_gain = 2.0;
+  gain_o.max_target_m = 0.0;
+  const auto gained = run(gain_o);
+  const robot::ActionBounds& b = robot::Bounds();
+  for (size_t t = 0; t < raw.size(); ++t) {
+    const auto o = TinyObs(static_cast<int64_t>(t), 0.005 * t).state;
+    for (int k = 0; k < 3; ++k)
+      CHECK(gained[t][k] == Approx(std::clamp(o[k] + 2.0 * (loose[t][k] - o[k]), b.lo[k], b.hi[k])).margin(1e-12));
+    for (int k = 3; k < kActionDim; ++k) CHECK(gained[t][k] == loose[t][k]);
+  }
 }
 
 TEST_CASE("action_samples: the mean of n draws is repeatable per seed and spreads less across seeds than one draw") {
