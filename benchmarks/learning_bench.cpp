@@ -1,7 +1,7 @@
-// learning_bench: ms per training step of Play-LMP and Play-GCBC at the default size on state
-// observations (batch 64, kappa 48 = the middle of the default window range), the same models in
-// Python (benchmarks/pg_models.py under /usr/bin/python3, torch.optim.Adam) timed in the same run,
-// and one policy step at batch 1. Usage: learning_bench [--threads T] [--steps N]
+// learning_bench: ms per training update of Play-LMP, Play-GCBC and BC at the default size on state
+// observations (the default batch, windows of kappa 48), the same network in Python
+// (benchmarks/pg_models.py under /usr/bin/python3, torch.optim.Adam) timed in the same run, and one
+// policy step at batch 1. Usage: learning_bench [--threads T] [--steps N] (--help).
 #include <unistd.h>
 
 #include <algorithm>
@@ -120,9 +120,27 @@ int main(int argc, char** argv) {
     execv("/proc/self/exe", argv);
   }
   int threads = 2, steps = 20;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    if (std::string(argv[i]) == "--threads") threads = std::atoi(argv[i + 1]);
-    if (std::string(argv[i]) == "--steps") steps = std::atoi(argv[i + 1]);
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--help" || a == "-h") {
+      std::printf("learning_bench: ms per training update of Play-LMP, Play-GCBC and BC at the default size (C++),\n"
+                  "the same network in Python, and one policy step at batch 1.\n"
+                  "Usage: learning_bench [--threads T (default 2)] [--steps N (default 20, updates timed)]\n");
+      return 0;
+    }
+    if ((a == "--threads" || a == "--steps") && i + 1 < argc) {
+      const std::string v = argv[++i];
+      const bool digits = !v.empty() && v.size() < 7 && std::all_of(v.begin(), v.end(), [](char c) { return c >= '0' && c <= '9'; });
+      const int n = digits ? std::atoi(v.c_str()) : 0;
+      if (n < 1) {
+        std::fprintf(stderr, "learning_bench: %s: '%s' is not a whole number >= 1\n", a.c_str(), v.c_str());
+        return 2;
+      }
+      (a == "--threads" ? threads : steps) = n;
+      continue;
+    }
+    std::fprintf(stderr, "learning_bench: unknown or incomplete argument '%s' (--help)\n", a.c_str());
+    return 2;
   }
   torch::set_num_threads(threads);
   const std::string script = PG_SOURCE_DIR "/benchmarks/pg_models.py";
