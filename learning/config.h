@@ -109,9 +109,10 @@ struct CommonConfig {
   // at 0.1 standard deviations) blurs the block-gripper offset a grasp needs.
   double object_noise = 1.0;
   // The share of samples that get the input noise at all (1 = every sample; below 1 each sample is
-  // noised with that probability and otherwise left clean, one uniform draw per sample). A policy
-  // trained only on noised inputs answers as if its input were off by the noise (about 2 cm on the
-  // gripper's position) even in closed loop, where it is exact.
+  // noised with that probability and otherwise left clean, one uniform draw per sample). The idea:
+  // a policy trained only on noised inputs may answer as if its input were off by the noise (about
+  // 2 cm on the gripper's position) even in closed loop, where it is exact. Measured no better
+  // (GCBC, 0.5: docs/learning.md, seventh session).
   double noise_prob = 1.0;
   // Action labels: with label_lead = H > 0 the pose part (6) of the label of step t is the
   // end-effector pose observed at step t + H (the episode's last pose near its end), the fingers
