@@ -201,7 +201,7 @@ TEST_CASE("Motion features (vel_frames): displacement per step in fixed units, y
   CHECK_THROWS_WITH(ValidateConfig(a, "c.json"), "c.json: key 'vel_frames': not with goal_delta 1 (set one of them to 0)");
 }
 
-TEST_CASE("Features: rot_features 2 appends the block relative to the gripper, in the world and the block's frame") {
+TEST_CASE("Features: rot_features 2 appends the block relative to the gripper in the world and the block's frame, 3 in the world frame only") {
   CommonConfig c;
   c.rot_features = 2;
   REQUIRE(FeatureDim(c) == 34);
@@ -222,25 +222,14 @@ TEST_CASE("Features: rot_features 2 appends the block relative to the gripper, i
   CHECK(f[31] == Approx(0.1).epsilon(1e-4));
   CHECK(f[32] == Approx(-0.2).epsilon(1e-4));
   CHECK(f[33] == Approx(-0.05).epsilon(1e-4));
-}
-
-TEST_CASE("Features: rot_features 3 appends the block relative to the gripper in the world frame only") {
-  CommonConfig c;
-  c.rot_features = 3;
-  REQUIRE(FeatureDim(c) == 31);
-  REQUIRE(ProprioDim(c) == 11);
-  float s[kStateDim] = {};
-  s[0] = 0.1f, s[1] = -0.2f, s[2] = 0.7f;
-  s[8] = 0.3f, s[9] = -0.1f, s[10] = 0.65f;
-  s[13] = static_cast<float>(M_PI / 2);
-  std::vector<float> f(31), g(28);
-  Featurize(s, c, f.data());
-  CommonConfig one;
-  Featurize(s, one, g.data());
-  for (int k = 0; k < 28; ++k) CHECK(f[k] == g[k]);
-  CHECK(f[28] == Approx(0.2).epsilon(1e-5));
-  CHECK(f[29] == Approx(0.1).epsilon(1e-5));
-  CHECK(f[30] == Approx(-0.05).epsilon(1e-4));
+  // rot_features 3: the same 28, then the world-frame difference only.
+  CommonConfig three;
+  three.rot_features = 3;
+  REQUIRE(FeatureDim(three) == 31);
+  REQUIRE(ProprioDim(three) == 11);
+  std::vector<float> w(31);
+  Featurize(s, three, w.data());
+  for (int k = 0; k < 31; ++k) CHECK(w[k] == f[k]);
 }
 
 TEST_CASE("Event ends: a start's window ends where the next change of the scene has settled") {

@@ -305,7 +305,7 @@ TEST_CASE("vel_frames: the policy reads how the arm moved over the last steps; w
   }
 }
 
-TEST_CASE("action_smooth, finger_mode and max_target_m: inference options act on the drawn targets as documented") {
+TEST_CASE("action_smooth, finger_mode, max_target_m, target_gain and action_samples: inference options act on the drawn targets as documented") {
   Data& d = Shared();
   const Run g = TrainTiny(d.dir.path, "smooth_gcbc", Method::kGcbc, d.play, 20);
   rollout::Goal goal;
@@ -372,14 +372,8 @@ TEST_CASE("action_smooth, finger_mode and max_target_m: inference options act on
       CHECK(gained[t][k] == Approx(std::clamp(o[k] + 2.0 * (loose[t][k] - o[k]), b.lo[k], b.hi[k])).margin(1e-12));
     for (int k = 3; k < kActionDim; ++k) CHECK(gained[t][k] == loose[t][k]);
   }
-}
-
-TEST_CASE("action_samples: the mean of n draws is repeatable per seed and spreads less across seeds than one draw") {
-  Data& d = Shared();
-  const Run g = TrainTiny(d.dir.path, "samples_gcbc", Method::kGcbc, d.play, 20);
-  rollout::Goal goal;
-  goal.has_obs = true;
-  goal.obs = TinyObs(0, 0.2);
+  // action_samples: the mean of n draws is repeatable per seed and spreads less across seeds than
+  // one draw.
   auto first = [&](int n, uint64_t seed) {
     PolicyOptions o;
     o.action_samples = n;
