@@ -126,6 +126,7 @@ std::vector<Field> Fields(AnyConfig& c) {
     f.push_back({"prior_hidden", &l.prior_hidden, nullptr, 1, 8192});
     f.push_back({"prior_layers", &l.prior_layers, nullptr, 1, 8});
     f.push_back({"beta", nullptr, &l.beta, 0.0, 1.0});
+    f.push_back({"prior_noise", nullptr, &l.prior_noise, 0.0, 10.0});
   }
   return f;
 }

@@ -196,6 +196,9 @@ struct LmpConfig : CommonConfig {
   int prior_hidden = 256;
   int prior_layers = 2;
   double beta = 0.01;        // KL weight (< 1; see docs/learning.md)
+  // The proposal's current-state input gets prior_noise times the policy's input noise in training
+  // (0 = clean, the default): in closed loop the proposal reads states off the play data's paths.
+  double prior_noise = 0.0;
 };
 struct GcbcConfig : CommonConfig {};
 struct BcConfig : CommonConfig {};

@@ -226,7 +226,9 @@ Losses NetImpl::Loss(const Batch& b, const torch::Tensor& eps) {
   if (spec_.method() == Method::kLmp) {
     torch::Tensor mq, lq, mp, lp;
     Recognize(Features(b.recog, b.recog_images), &mq, &lq);
-    Propose(Features(b.start, b.start_images).select(1, 0), goal, &mp, &lp);
+    torch::Tensor start = Features(b.start, b.start_images);
+    if (b.start_noise.defined()) start = start + b.start_noise.slice(-1, 0, start.size(-1));
+    Propose(start.select(1, 0), goal, &mp, &lp);
     z = mq + torch::exp(0.5 * lq) * eps;
     L.kl = GaussianKl(mq, lq, mp, lp).mean();
   }

@@ -53,6 +53,7 @@ struct Batch {
   torch::Tensor task;                        // [B] int64 (mtbc) or undefined
   torch::Tensor vel;                         // [B, P, VelDim] motion features (vel_frames > 0), or undefined
   torch::Tensor noise;                       // [B, P, F + VelDim] added to the policy's step input, or undefined
+  torch::Tensor start_noise;                 // [B, 1, F + VelDim] (lmp prior_noise > 0) added to the proposal's state, or undefined
 };
 
 struct Losses {

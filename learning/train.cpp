@@ -110,6 +110,12 @@ Drawn Draw(const std::vector<EpisodeData>& eps, const WindowSampler& ws, Rng& rn
   d.batch = MakeBatch(eps, w, po, ro, spec.method() == Method::kMtbc, spec, swap ? &swaps : nullptr);
   d.batch.noise = InputNoise(spec, c.batch, static_cast<int64_t>(po.front().size()), rng);
   if (spec.method() == Method::kLmp) d.eps = Noise(rng, c.batch, spec.config.lmp.z_dim);
+  // prior_noise > 0 (lmp): the proposal's current state gets that share of the input noise, drawn
+  // after everything else (off: no draw, the stream is unchanged).
+  if (spec.method() == Method::kLmp && spec.config.lmp.prior_noise > 0) {
+    const torch::Tensor n = InputNoise(spec, c.batch, 1, rng);
+    if (n.defined()) d.batch.start_noise = n * spec.config.lmp.prior_noise;
+  }
   return d;
 }
 
@@ -257,6 +263,7 @@ void TrainOne(const Job& job, const AnyConfig& config, ObsKind obs, const TrainD
     for (int i = 0; i < c.val_batches; ++i) {
       vb.push_back(Draw(val, vs, vrng, spec));
       vb.back().batch.noise = torch::Tensor();  // validation loss on clean inputs
+      vb.back().batch.start_noise = torch::Tensor();
     }
   }
   auto val_loss = [&]() {
