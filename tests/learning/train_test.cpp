@@ -186,6 +186,21 @@ TEST_CASE("rest_goal_keep: redraws play windows whose goal finds the arm moving;
   CHECK(ModelBytes("rest_bc_off", Method::kBc, "") == ModelBytes("rest_bc_on", Method::kBc, ", \"rest_goal_keep\": 0.1"));
 }
 
+TEST_CASE("prior_noise (lmp): the proposal's noised state changes the weights; 0 changes nothing") {
+  const std::string noise = ", \"state_noise\": 0.1";  // the tiny config has none
+  const std::string off = ModelBytes("prior_noise_off", Method::kLmp, noise);
+  CHECK(off == ModelBytes("prior_noise_zero", Method::kLmp, noise + ", \"prior_noise\": 0.0"));
+  CHECK(off != ModelBytes("prior_noise_on", Method::kLmp, noise + ", \"prior_noise\": 1.0"));
+}
+
+TEST_CASE("noise_prob 1 is the default's bytes; noise_prob 0.5 and rot_features 3 train other weights") {
+  const std::string noise = ", \"state_noise\": 0.1";
+  const std::string off = ModelBytes("np_off", Method::kGcbc, noise);
+  CHECK(off == ModelBytes("np_one", Method::kGcbc, noise + ", \"noise_prob\": 1.0"));
+  CHECK(off != ModelBytes("np_half", Method::kGcbc, noise + ", \"noise_prob\": 0.5"));
+  CHECK(off != ModelBytes("rf3", Method::kGcbc, noise + ", \"rot_features\": 3"));
+}
+
 TEST_CASE("object_swap changes what play trains on (gcbc, lmp); 0 changes nothing; BC is untouched") {
   const std::string off = ModelBytes("swap_off", Method::kGcbc, "");
   CHECK(off != ModelBytes("swap_on", Method::kGcbc, ", \"object_swap\": 1.0"));
