@@ -296,7 +296,7 @@ void Featurize(const float* s, const CommonConfig& c, float* out) {
   } else if (c.rot_features == 3) {
     // The block relative to the gripper in the world frame only (its input noise is the arm's and
     // the block's own noise seen through the difference: InputNoise).
-    for (int i = 0; i < 3; ++i) out[28 + i] = static_cast<float>(double(s[8 + i]) - s[i]);
+    for (int i = 0; i < 3; ++i) out[kFeatRelative + i] = static_cast<float>(double(s[8 + i]) - s[i]);
   }
 }
 

@@ -55,6 +55,9 @@ uint64_t FileHash(const std::string& path);
 // (6), fingers (2), block position (3), block rotation columns 0 and 1 (6), door, drawer, 3 buttons
 // (5), 3 lamps (3) - the rotation from the Euler angles as R = Rz(yaw) Ry(pitch) Rx(roll).
 int FeatureDim(const CommonConfig& c);
+// Where rot_features >= 1 puts the block's position, and rot_features 2 and 3 the block relative
+// to the gripper (the gripper's position is at 0).
+constexpr int kFeatBlockPos = 11, kFeatRelative = 28;
 // Features of the proprioceptive part (the rgb models' extra input): the first ProprioDim values.
 int ProprioDim(const CommonConfig& c);
 void Featurize(const float* state, const CommonConfig& c, float* out);

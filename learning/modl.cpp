@@ -7,6 +7,11 @@ namespace pg::learning {
 
 namespace F = torch::nn::functional;
 
+double QuantizeToBin(double x, int bins) {
+  const double step = 2.0 / (bins - 1);
+  return std::round((std::clamp(x, -1.0, 1.0) + 1.0) / step) * step - 1.0;
+}
+
 torch::Tensor QuantizeToBins(const torch::Tensor& x, int bins) {
   const double step = 2.0 / (bins - 1);
   return torch::round((x.clamp(-1.0, 1.0) + 1.0) / step) * step - 1.0;
@@ -66,7 +71,6 @@ void ModlSample(const Modl& m, int bins, double log_scale_min, Rng& rng, bool mo
   const double* L = lg.data_ptr<double>();
   const double* M = mu.data_ptr<double>();
   const double* S = ls.data_ptr<double>();
-  const double step = 2.0 / (bins - 1);
   int64_t shared = -1;  // joint: the one component of every dimension
   for (int64_t d = 0; d < D; ++d) {
     int64_t best = 0;
@@ -86,8 +90,7 @@ void ModlSample(const Modl& m, int bins, double log_scale_min, Rng& rng, bool mo
       const double u = rng.Uniform(1e-5, 1.0 - 1e-5);
       x += noise_scale * std::exp(std::max(S[d * K + best], log_scale_min)) * (std::log(u) - std::log(1.0 - u));
     }
-    x = std::clamp(x, -1.0, 1.0);
-    out[d] = std::round((x + 1.0) / step) * step - 1.0;
+    out[d] = QuantizeToBin(x, bins);
   }
 }
 

@@ -21,6 +21,7 @@ struct Modl {
 
 // Rounds x in [-1, 1] (clamped) to the nearest bin centre.
 torch::Tensor QuantizeToBins(const torch::Tensor& x, int bins);
+double QuantizeToBin(double x, int bins);
 // log P(x) per dimension, [..., D]; x [..., D] is quantized first.
 torch::Tensor ModlLogProb(const Modl& m, const torch::Tensor& x, int bins, double log_scale_min);
 // Each component's log P(x_d | k), [..., D, K] (before mixing).

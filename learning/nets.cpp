@@ -338,7 +338,7 @@ torch::Tensor InputNoise(const NetSpec& spec, int64_t B, int64_t P, Rng& rng) {
         const double scale = k >= arm && k < feat ? c.object_noise : 1.0;
         // rot_features 3: the relative features (block - gripper) are not drawn but follow from
         // the gripper's and the block's noise, in metres, so that the three stay consistent.
-        if (c.rot_features == 3 && k >= 28 && k < 31) continue;
+        if (c.rot_features == 3 && k >= kFeatRelative && k < kFeatRelative + 3) continue;
         v[i * F + k] = static_cast<float>(c.state_noise * scale * rng.Normal());
       }
   }
@@ -346,8 +346,8 @@ torch::Tensor InputNoise(const NetSpec& spec, int64_t B, int64_t P, Rng& rng) {
     const auto& sd = spec.norm.std;
     for (int64_t i = 0; i < B * P; ++i)
       for (int a = 0; a < 3; ++a) {
-        const double metres = double(v[i * F + 11 + a]) * sd[11 + a] - double(v[i * F + a]) * sd[a];
-        v[i * F + 28 + a] = static_cast<float>(metres / sd[28 + a]);
+        const double metres = double(v[i * F + kFeatBlockPos + a]) * sd[kFeatBlockPos + a] - double(v[i * F + a]) * sd[a];
+        v[i * F + kFeatRelative + a] = static_cast<float>(metres / sd[kFeatRelative + a]);
       }
   }
   return torch::from_blob(v.data(), {B, P, F}).clone();

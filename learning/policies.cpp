@@ -126,28 +126,31 @@ class NetPolicy : public rollout::Policy {
       queue_.assign(static_cast<size_t>(exec), robot::Action{});
       next_ = 0;
       const double noise = opt_.sample_noise >= 0 ? opt_.sample_noise : c.sample_noise;
-      std::vector<double> x(static_cast<size_t>(K * kActionDim));
-      if (c.joint_mixture) {
-        // One component for the whole chunk.
-        Modl all{m.logits.reshape({K * kActionDim, -1}).contiguous(), m.means.reshape({K * kActionDim, -1}).contiguous(),
-                 m.log_scales.reshape({K * kActionDim, -1}).contiguous()};
-        ModlSample(all, c.bins, c.log_scale_min, rng_, opt_.action_mode, x.data(), noise, true);
-      } else {
-        const int n = opt_.action_mode ? 1 : std::max(1, opt_.action_samples);
-        std::vector<double> y(kActionDim);
-        const double step = 2.0 / (c.bins - 1);
+      // One draw of the chunk's first `exec` steps into `out` (a joint mixture: one component for
+      // the whole chunk).
+      auto draw = [&](double* out) {
+        if (c.joint_mixture) {
+          Modl all{m.logits.reshape({K * kActionDim, -1}).contiguous(), m.means.reshape({K * kActionDim, -1}).contiguous(),
+                   m.log_scales.reshape({K * kActionDim, -1}).contiguous()};
+          ModlSample(all, c.bins, c.log_scale_min, rng_, opt_.action_mode, out, noise, true);
+          return;
+        }
         for (int64_t i = 0; i < exec; ++i) {
           Modl one{lg[i].contiguous(), mu[i].contiguous(), ls[i].contiguous()};
-          double* xi = x.data() + i * kActionDim;
-          ModlSample(one, c.bins, c.log_scale_min, rng_, opt_.action_mode, xi, noise);
-          if (n == 1) continue;
-          // action_samples > 1: the mean of n draws, rounded to a bin.
-          for (int s = 1; s < n; ++s) {
-            ModlSample(one, c.bins, c.log_scale_min, rng_, false, y.data(), noise);
-            for (int d = 0; d < kActionDim; ++d) xi[d] += y[d];
-          }
-          for (int d = 0; d < kActionDim; ++d) xi[d] = std::round((xi[d] / n + 1.0) / step) * step - 1.0;
+          ModlSample(one, c.bins, c.log_scale_min, rng_, opt_.action_mode, out + i * kActionDim, noise);
         }
+      };
+      std::vector<double> x(static_cast<size_t>(K * kActionDim));
+      draw(x.data());
+      // action_samples > 1: the mean of that many draws, per value, rounded to a bin.
+      const int n = opt_.action_mode ? 1 : std::max(1, opt_.action_samples);
+      if (n > 1) {
+        std::vector<double> y(x.size());
+        for (int s = 1; s < n; ++s) {
+          draw(y.data());
+          for (size_t k = 0; k < x.size(); ++k) x[k] += y[k];
+        }
+        for (double& v : x) v = QuantizeToBin(v / n, c.bins);
       }
       if (opt_.finger_mode >= 0 ? opt_.finger_mode : c.finger_mode) {
         // The finger target from the most probable component (after the sample, so that the RNG
