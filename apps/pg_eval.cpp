@@ -110,6 +110,9 @@ int EvalMain(int argc, char** argv) {
                  "samples of the action distribution, per dimension (1 = one sample)")->capture_default_str()->check(apps::Int(1, 1000));
   app.add_option("--target-gain", o.target_gain, "Learned policies: scale the drawn position target's offset from the "
                  "end effector by this (before --max-target; kept inside the action bounds)")->capture_default_str()->check(apps::Num(0.0, 10.0));
+  app.add_flag("--plan-from-demo", o.eval.plan_from_demo, "Play-LMP, diagnostics: the plan is one sample of plan "
+               "recognition over the instance's demo (with --plan-mean its mean), kept for the whole episode; "
+               "the proposal is not used. Not the paper's protocol (the demo is not known at test time)");
   app.add_option("--replan-every", o.replan_every, "Play-LMP: draw a new plan from the proposal every this many steps "
                  "(default: the model's replan_every)")->check(apps::Int(1, 100000));
   app.add_option("--scene", o.scene, "Scene file")->capture_default_str();
@@ -196,6 +199,7 @@ int EvalMain(int argc, char** argv) {
   po.replan_every = o.replan_every;
   po.action_samples = o.action_samples;
   po.target_gain = o.target_gain;
+  po.plan_from_demo = o.eval.plan_from_demo;
   const eval::AgentLoader trained = [po](const std::string& dir) {
     learning::TrainedRun r = learning::LoadTrainedRun(dir, po);
     return eval::TrainedAgent(dir, r.method, r.obs, r.image_size, r.train_seed, std::move(r.factory));

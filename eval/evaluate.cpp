@@ -35,6 +35,7 @@ rollout::EpisodeSpec MakeSpec(const TaskInstance& inst, const AgentInfo& m, doub
   spec.goal.task = static_cast<int>(inst.task);
   spec.goal.has_obs = true;
   spec.goal.obs = inst.goal_obs;
+  if (o.plan_from_demo) spec.goal.demo_states = inst.demo_states;
   spec.check_goal = rollout::SnapshotOf(inst.goal_obs);
   spec.policy_seed = rollout::SubSeed(s, 1, 0);
   spec.perturb_m = level;

@@ -27,6 +27,7 @@ struct EvalOptions {
   int threads = 2;
   int shard = 0, shards = 1;   // run the jobs with index % shards == shard
   bool stop_on_success = false;
+  bool plan_from_demo = false;  // diagnostics: the goal carries the demo's states (rollout::Goal::demo_states)
 };
 
 // One rollout's record: everything needed to trace a table entry back to one episode, and to

@@ -49,6 +49,10 @@ std::vector<TaskInstance> LoadInstances(const std::string& path, const std::stri
       inst.demo_actions.resize(static_cast<size_t>(e.num_samples));
       for (int64_t k = 0; k < e.num_samples; ++k)
         for (int d = 0; d < robot::kActionDim; ++d) inst.demo_actions[k][d] = e.actions[k * robot::kActionDim + d];
+      inst.demo_states.reserve(static_cast<size_t>(e.num_samples) + 1);
+      for (int64_t k = 0; k < e.num_samples; ++k)
+        inst.demo_states.push_back(rollout::StateVector(&e.obs_state[k * robot::kObsDim], &e.lights[k * 3]));
+      inst.demo_states.push_back(rollout::StateVector(inst.goal_obs));
       out.push_back(std::move(inst));
     }
     if (index == 0) Fail(path, "/mask/" + split + ": no demo of task " + tasks::Name(t));

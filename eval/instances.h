@@ -25,6 +25,8 @@ struct TaskInstance {
   physics::State final;     // the state after the demo's last action
   rollout::Observation goal_obs;  // observation of `final` (no image)
   std::vector<robot::Action> demo_actions;  // the demo's actions (the open-loop replay baseline)
+  // The demo's learner states before each action, then the goal's (demo_steps + 1 rows).
+  std::vector<std::array<double, rollout::kStateDim>> demo_states;
 };
 
 // Reads the instances of `split` (train, val or test) of an expert set, task by task in

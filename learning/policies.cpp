@@ -69,6 +69,30 @@ class NetPolicy : public rollout::Policy {
       goal_emb_ = net_->Goal(ObsFeatures(net_, goal.obs).select(1, 0));
     }
     replan_ = opt_.replan_every > 0 ? opt_.replan_every : net_->spec().config.common().replan_every;
+    plan_fixed_ = false;
+    if (opt_.plan_from_demo && m == Method::kLmp) {
+      // The plan recognition reads the demo as it reads a training window: recog_frames evenly
+      // spaced states, the first and the goal included.
+      const NetSpec& spec = net_->spec();
+      if (spec.obs != ObsKind::kState) Fail("policy lmp", "plan_from_demo needs a state model");
+      const int n = static_cast<int>(goal.demo_states.size());
+      if (n < 2) Fail("policy lmp", "plan_from_demo needs the goal's demo states (at least 2)");
+      const std::vector<int> ro = RecogOffsets(spec, n);
+      const int F = FeatureDim(spec.config.common());
+      torch::Tensor st = torch::empty({1, static_cast<int64_t>(ro.size()), F});
+      for (size_t r = 0; r < ro.size(); ++r) {
+        float raw[kStateDim];
+        for (int k = 0; k < kStateDim; ++k) raw[k] = static_cast<float>(goal.demo_states[static_cast<size_t>(ro[r])][k]);
+        Featurize(raw, spec.config.common(), st.data_ptr<float>() + r * F);
+      }
+      torch::Tensor mu, lv;
+      net_->Recognize(net_->Features(st, torch::Tensor()), &mu, &lv);
+      const int64_t Z = mu.size(-1);
+      std::vector<float> e(static_cast<size_t>(Z));
+      for (auto& x : e) x = static_cast<float>(rng_.Normal());
+      z_ = opt_.plan_mean ? mu : mu + torch::exp(0.5 * lv) * torch::from_blob(e.data(), {1, Z}).clone();
+      plan_fixed_ = true;
+    }
     if (opt_.chunk_exec > net_->spec().config.common().chunk)
       Fail("policy " + std::string(MethodName(m)), "chunk_exec " + std::to_string(opt_.chunk_exec) +
                                                        " is more than the model's chunk of " +
@@ -98,7 +122,7 @@ class NetPolicy : public rollout::Policy {
     if (t_ % replan_ == 0) {
       h_ = torch::Tensor();
       queue_.clear();
-      if (spec.method() == Method::kLmp) {
+      if (spec.method() == Method::kLmp && !plan_fixed_) {
         torch::Tensor mu, lv;
         net_->Propose(f.select(1, 0), goal_emb_, &mu, &lv);
         if (opt_.plan_mean) {
@@ -195,6 +219,7 @@ class NetPolicy : public rollout::Policy {
   Rng rng_;
   rollout::Goal goal_;
   torch::Tensor task_, goal_emb_, h_, z_;
+  bool plan_fixed_ = false;  // plan_from_demo: z_ was recognised from the demo and is kept
   std::vector<std::array<float, kStateDim>> history_;  // vel_frames: the last vel_frames + 1 observations
   robot::Action last_{};  // action_smooth: the previous executed target
   std::vector<robot::Action> queue_;  // the current chunk's drawn actions, executed from next_

@@ -32,6 +32,9 @@ struct PolicyOptions {
                              // the clamp; then kept inside robot::Bounds()); 1 = as drawn
   int action_samples = 1;    // > 1: the executed action is the mean of this many independent samples
                              // (per dimension, rounded to a bin): less jitter, the same expected target
+  bool plan_from_demo = false;  // lmp diagnostics: the plan is one sample of plan recognition over the
+                                // goal's demo_states (rollout::Goal), kept for the whole episode (the
+                                // proposal is not used); a goal without demo_states is an error
 };
 
 // `dir` is a run directory of pg-train (or a bc task's subdirectory). Throws a one-line pg::Error

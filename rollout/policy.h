@@ -40,6 +40,10 @@ struct Goal {
   bool has_obs = false;
   Observation obs;
   int task = -1;
+  // Optional, for diagnostics only (pg-eval --plan-from-demo): the learner states of the
+  // demonstration this goal was taken from, its first observation to its final one. Empty in
+  // every evaluation of the published protocol.
+  std::vector<std::array<double, kStateDim>> demo_states;
 };
 
 class Policy {

@@ -302,3 +302,26 @@ TEST_CASE("eval::Validate names the option that is out of range", "[eval][option
   // RunEvaluation refuses them before any rollout (no model, no instance needed to get there).
   CHECK_THROWS_WITH(eval::RunEvaluation(nullptr, {}, {}, bad([](auto& x) { x.horizon = 0; })), Catch::StartsWith("horizon:"));
 }
+
+#include "eval/instances.h"
+#include "rollout/env.h"
+
+TEST_CASE("eval: an instance holds its demo's learner states; the goal carries them only with plan_from_demo", "[eval][protocol]") {
+  const robot::Controller c(test::ShippedModel());
+  const std::vector<eval::TaskInstance> insts = eval::LoadInstances(Experts(), "test", c);
+  REQUIRE(insts.size() == 18);
+  for (const auto& inst : insts) {
+    INFO(inst.demo);
+    REQUIRE(inst.demo_states.size() == static_cast<size_t>(inst.demo_steps) + 1);
+    // First: the stored start's observation; last: the goal's.
+    const auto first = rollout::StateVector(rollout::ObservationOf(c, inst.start, 0));
+    CHECK(static_cast<bool>(inst.demo_states.front() == first));
+    CHECK(static_cast<bool>(inst.demo_states.back() == rollout::StateVector(inst.goal_obs)));
+    CHECK(static_cast<bool>(inst.demo_states.front() != inst.demo_states.back()));
+  }
+  eval::AgentInfo info;
+  eval::EvalOptions o;
+  CHECK(eval::MakeSpec(insts[0], info, 0.0, o).goal.demo_states.empty());
+  o.plan_from_demo = true;
+  CHECK(eval::MakeSpec(insts[0], info, 0.0, o).goal.demo_states == insts[0].demo_states);
+}

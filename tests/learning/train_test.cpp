@@ -320,6 +320,43 @@ TEST_CASE("vel_frames: the policy reads how the arm moved over the last steps; w
   }
 }
 
+TEST_CASE("plan_from_demo: Play-LMP's plan is recognised from the goal's demo states and kept; off, they are ignored") {
+  Data& d = Shared();
+  const Run lmp = TrainTiny(d.dir.path, "demo_plan_lmp", Method::kLmp, d.play, 30);
+  rollout::Goal goal;
+  goal.has_obs = true;
+  goal.obs = TinyObs(0, 0.2);
+  // Two demos that reach the same goal along different paths.
+  rollout::Goal slow = goal, fast = goal;
+  for (int t = 0; t < 40; ++t) {
+    slow.demo_states.push_back(rollout::StateVector(TinyObs(t, 0.005 * t)));
+    fast.demo_states.push_back(rollout::StateVector(TinyObs(t, t < 20 ? 0.2 : -0.1)));
+  }
+  auto acts = [&](const PolicyOptions& o, const rollout::Goal& g) {
+    auto p = LoadPolicies(lmp.dir, o)->Make();
+    p->Reset(g, 5);
+    std::vector<robot::Action> a;
+    for (int t = 0; t < 6; ++t) a.push_back(p->Act(TinyObs(t, 0.01 * t)));
+    return a;
+  };
+  PolicyOptions det;
+  det.plan_mean = det.action_mode = true;
+  PolicyOptions demo = det, demo_replan = det;
+  demo.plan_from_demo = demo_replan.plan_from_demo = true;
+  demo_replan.replan_every = 1;
+  // Off: the demo states change nothing.
+  CHECK(static_cast<bool>(acts(det, slow) == acts(det, fast)));
+  // On: another demo, another plan; the same demo, the same actions; the plan is kept whatever
+  // replan_every says (the proposal is not asked).
+  CHECK(static_cast<bool>(acts(demo, slow) != acts(demo, fast)));
+  CHECK(static_cast<bool>(acts(demo, slow) == acts(demo, slow)));
+  CHECK(static_cast<bool>(acts(demo, slow) == acts(demo_replan, slow)));
+  CHECK(static_cast<bool>(acts(demo, slow) != acts(det, slow)));
+  // On without demo states: a one-line error.
+  CHECK_THROWS_WITH(LoadPolicies(lmp.dir, demo)->Make()->Reset(goal, 5),
+                    "policy lmp: plan_from_demo needs the goal's demo states (at least 2)");
+}
+
 TEST_CASE("action_smooth, finger_mode, max_target_m, target_gain and action_samples: inference options act on the drawn targets as documented") {
   Data& d = Shared();
   const Run g = TrainTiny(d.dir.path, "smooth_gcbc", Method::kGcbc, d.play, 20);
