@@ -108,6 +108,9 @@ struct CommonConfig {
   // demonstrated path while the simulator reports the block exactly; the block's noise (about 2 cm
   // at 0.1 standard deviations) blurs the block-gripper offset a grasp needs.
   double object_noise = 1.0;
+  // The block position's share of the input noise (its three features only; -1 = object_noise, as
+  // before). The scale changes, not the draws: the RNG stream is the same for every value.
+  double block_pos_noise = -1.0;
   // The share of samples that get the input noise at all (1 = every sample; below 1 each sample is
   // noised with that probability and otherwise left clean, one uniform draw per sample). The idea:
   // a policy trained only on noised inputs may answer as if its input were off by the noise (about

@@ -329,13 +329,15 @@ torch::Tensor InputNoise(const NetSpec& spec, int64_t B, int64_t P, Rng& rng) {
   // The scene's features (everything after the arm's: the block, door, drawer, the relative
   // features; motion features stay the arm's) get object_noise times as much.
   const int arm = ProprioDim(c), feat = FeatureDim(c);
+  // The block's position: the three features right after the arm's (every rot_features layout).
+  const double block_pos = c.block_pos_noise >= 0 ? c.block_pos_noise : c.object_noise;
   std::vector<float> v(static_cast<size_t>(B * P * F), 0.0f);
   for (int64_t i = 0; i < B * P; ++i) {
     // noise_prob < 1: this sample stays clean with probability 1 - noise_prob (no draw at 1).
     if (c.noise_prob < 1.0 && rng.Uniform(0.0, 1.0) >= c.noise_prob) continue;
     for (int k = 0; k < F; ++k)
       if (k < discrete_begin || k >= discrete_end) {
-        const double scale = k >= arm && k < feat ? c.object_noise : 1.0;
+        const double scale = k >= arm && k < arm + 3 ? block_pos : k >= arm && k < feat ? c.object_noise : 1.0;
         // rot_features 3: the relative features (block - gripper) are not drawn but follow from
         // the gripper's and the block's noise, in metres, so that the three stay consistent.
         if (c.rot_features == 3 && k >= kFeatRelative && k < kFeatRelative + 3) continue;

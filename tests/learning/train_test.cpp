@@ -723,6 +723,38 @@ TEST_CASE("object_noise scales the input noise of the scene's features only, on 
   CHECK(scene_noisy);
 }
 
+TEST_CASE("block_pos_noise scales the block position's input noise only (-1 = object_noise), on the same random stream") {
+  NetSpec spec;
+  spec.config = DefaultConfig(Method::kLmp);
+  spec.obs = ObsKind::kState;
+  const int F = FeatureDim(spec.config.common()), arm = ProprioDim(spec.config.common());
+  auto draw = [&](double block_pos_noise, uint64_t* next) {
+    spec.config.common().block_pos_noise = block_pos_noise;
+    Rng rng(9);
+    const torch::Tensor n = InputNoise(spec, 16, 2, rng).reshape({-1, F});
+    *next = rng.NextU64();
+    return n;
+  };
+  uint64_t nd = 0, n0 = 0, n2 = 0;
+  const torch::Tensor def = draw(-1.0, &nd), zero = draw(0.0, &n0), twice = draw(2.0, &n2);
+  CHECK(nd == n0);
+  CHECK(nd == n2);
+  const auto a = def.accessor<float, 2>(), b = zero.accessor<float, 2>(), c = twice.accessor<float, 2>();
+  bool block_noisy = false;
+  for (int64_t i = 0; i < def.size(0); ++i)
+    for (int k = 0; k < F; ++k) {
+      if (k >= arm && k < arm + 3) {  // the block's position (object_noise 1 by default for lmp)
+        block_noisy = block_noisy || a[i][k] != 0.0f;
+        CHECK(b[i][k] == 0.0f);
+        CHECK(c[i][k] == Approx(2.0 * a[i][k]).margin(1e-6));
+      } else {
+        CHECK(b[i][k] == a[i][k]);
+        CHECK(c[i][k] == a[i][k]);
+      }
+    }
+  CHECK(block_noisy);
+}
+
 TEST_CASE("rot_features 3: the relative features' input noise is the block's minus the gripper's, in metres") {
   for (double object_noise : {0.0, 1.0}) {
     NetSpec spec;
