@@ -77,6 +77,9 @@ void CommonFields(CommonConfig& c, std::vector<Field>& f) {
   I("event_stable", c.event_stable, 1, 1000);
   I("event_max", c.event_max, 2, 100000);
   D("rest_goal_keep", c.rest_goal_keep, 0.0, 1.0);
+  D("approach_keep", c.approach_keep, 0.0, 1.0);
+  D("approach_lo", c.approach_lo, 0.0, 2.0);
+  D("approach_hi", c.approach_hi, 0.0, 2.0);
   D("object_swap", c.object_swap, 0.0, 1.0);
   I("object_swap_margin", c.object_swap_margin, 0, 100000);
   D("object_swap_near", c.object_swap_near, 0.0, 10.0);
@@ -206,6 +209,8 @@ void ValidateConfig(const AnyConfig& config, const std::string& where) {
     Fail(where, "key 'kappa_high': " + std::to_string(k.kappa_high) + " is below kappa_low " +
                     std::to_string(k.kappa_low));
   if (c.method == Method::kLmp && c.lmp.beta >= 1.0) Fail(where, "key 'beta': must be < 1");
+  if (k.approach_hi < k.approach_lo)
+    Fail(where, "key 'approach_hi': " + Num(k.approach_hi) + " is below approach_lo " + Num(k.approach_lo));
   if (!k.policy_mlp && k.policy_frames != 0)
     Fail(where, "key 'policy_frames': a recurrent policy (policy_mlp 0) trains on whole windows: set it to 0");
   if (k.policy_frames > k.kappa_low - 1)

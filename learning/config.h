@@ -64,6 +64,12 @@ struct CommonConfig {
   // again), so that more goals are states the arm comes to rest in, as every evaluation goal (a
   // demo's last state) is. Uses only the recorded poses, no labels. 1 = uniform over windows.
   double rest_goal_keep = 1.0;
+  // Samples near the block, not holding it: a sample whose (first) policy step has the gripper
+  // outside [approach_lo, approach_hi] m of the block's centre is kept with probability
+  // approach_keep (else drawn again; after 100 draws it is kept). The idea: the grasps fail on the
+  // approach, which is 12% of the play steps (33% hold the block, within 4 cm). 1 = off: no draw.
+  double approach_keep = 1.0;
+  double approach_lo = 0.04, approach_hi = 0.15;
   // Play samples (lmp, gcbc): invariance to the objects a window does not touch. Each object
   // (the block; the door; the drawer; button i with lamp i) that holds still from the window's
   // start to object_swap_margin steps after its goal (the block also farther than

@@ -91,6 +91,14 @@ Drawn Draw(const std::vector<EpisodeData>& eps, const WindowSampler& ws, Rng& rn
           if (dx * dx + dy * dy + dz * dz >= 0.003 * 0.003 && rng.Uniform(0.0, 1.0) >= c.rest_goal_keep) continue;
         }
       }
+      // approach_keep < 1: a sample whose policy step has the gripper outside the approach band
+      // around the block is kept only with that probability.
+      if (c.approach_keep < 1.0 && tries < 100) {
+        const float* s = e.state.data() + (w[i].start + po[i].front()) * kStateDim;
+        const double dx = s[0] - s[8], dy = s[1] - s[9], dz = s[2] - s[10];
+        const double d = std::sqrt(dx * dx + dy * dy + dz * dz);
+        if ((d < c.approach_lo || d > c.approach_hi) && rng.Uniform(0.0, 1.0) >= c.approach_keep) continue;
+      }
       // static_keep < 1 (play methods): a sample whose scene is already the goal's at its
       // (first) policy step is kept only with that probability, else drawn again.
       // (After 100 draws the sample is kept: data without any change cannot loop forever.)

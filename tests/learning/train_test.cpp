@@ -186,6 +186,16 @@ TEST_CASE("rest_goal_keep: redraws play windows whose goal finds the arm moving;
   CHECK(ModelBytes("rest_bc_off", Method::kBc, "") == ModelBytes("rest_bc_on", Method::kBc, ", \"rest_goal_keep\": 0.1"));
 }
 
+TEST_CASE("approach_keep: 1 is the default's bytes, below 1 other weights; a band with approach_hi below approach_lo is refused") {
+  const std::string off = ModelBytes("approach_off", Method::kGcbc, "");
+  CHECK(off == ModelBytes("approach_one", Method::kGcbc, ", \"approach_keep\": 1.0"));
+  CHECK(off != ModelBytes("approach_on", Method::kGcbc, ", \"approach_keep\": 0.2"));
+  AnyConfig c = DefaultConfig(Method::kGcbc);
+  c.common().approach_lo = 0.2;
+  c.common().approach_hi = 0.1;
+  CHECK_THROWS_WITH(ValidateConfig(c, "my.json"), Catch::StartsWith("my.json: key 'approach_hi'"));
+}
+
 TEST_CASE("prior_noise (lmp): the proposal's noised state changes the weights; 0 changes nothing") {
   const std::string noise = ", \"state_noise\": 0.1";  // the tiny config has none
   const std::string off = ModelBytes("prior_noise_off", Method::kLmp, noise);
