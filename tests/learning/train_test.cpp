@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <functional>
 
 #include "core/error.h"
 #include "learning/curve.h"
@@ -75,6 +76,15 @@ rollout::Observation TinyObs(int64_t step, double x) {
   o.state[10] = 0.75;
   o.step = step;
   return o;
+}
+
+// A goal observation (x = 0.2 m) with the given task id (-1 = none).
+rollout::Goal TinyGoal(int task = -1) {
+  rollout::Goal g;
+  g.has_obs = true;
+  g.obs = TinyObs(0, 0.2);
+  g.task = task;
+  return g;
 }
 
 }  // namespace
@@ -251,10 +261,7 @@ TEST_CASE("Trained models act as rollout::Policy objects: seeded, bounded, repla
   const Run lmp = TrainTiny(d.dir.path, "pol_lmp", Method::kLmp, d.play, 20);
   const Run bc = TrainTiny(d.dir.path, "pol_bc", Method::kBc, d.expert, 10, 1, ObsKind::kState, {TaskNames()[0], TaskNames()[2]});
   const Run mt = TrainTiny(d.dir.path, "pol_mtbc", Method::kMtbc, d.expert, 10);
-  rollout::Goal goal;
-  goal.has_obs = true;
-  goal.obs = TinyObs(0, 0.2);
-  goal.task = 2;
+  const rollout::Goal goal = TinyGoal(2);
   const auto& bounds = robot::Bounds();
   for (const std::string& dir : {lmp.dir, bc.dir, mt.dir}) {
     auto factory = LoadPolicies(dir);
@@ -301,9 +308,7 @@ TEST_CASE("vel_frames: the policy reads how the arm moved over the last steps; w
   PolicyOptions det;
   det.plan_mean = det.action_mode = true;
   det.replan_every = 1;  // LMP's plan from the current observation, not the first
-  rollout::Goal goal;
-  goal.has_obs = true;
-  goal.obs = TinyObs(0, 0.2);
+  const rollout::Goal goal = TinyGoal();
   // The same last observation (x = 0) reached at rest or moving at 2 cm per step.
   auto third = [&](const std::string& dir, double speed) {
     auto p = LoadPolicies(dir, det)->Make();
@@ -333,9 +338,7 @@ TEST_CASE("vel_frames: the policy reads how the arm moved over the last steps; w
 TEST_CASE("plan_from_demo: Play-LMP's plan is recognised from the goal's demo states and kept; off, they are ignored") {
   Data& d = Shared();
   const Run lmp = TrainTiny(d.dir.path, "demo_plan_lmp", Method::kLmp, d.play, 30);
-  rollout::Goal goal;
-  goal.has_obs = true;
-  goal.obs = TinyObs(0, 0.2);
+  const rollout::Goal goal = TinyGoal();
   // Two demos that reach the same goal along different paths.
   rollout::Goal slow = goal, fast = goal;
   for (int t = 0; t < 40; ++t) {
@@ -370,9 +373,7 @@ TEST_CASE("plan_from_demo: Play-LMP's plan is recognised from the goal's demo st
 TEST_CASE("action_smooth, finger_mode, max_target_m, target_gain and action_samples: inference options act on the drawn targets as documented") {
   Data& d = Shared();
   const Run g = TrainTiny(d.dir.path, "smooth_gcbc", Method::kGcbc, d.play, 20);
-  rollout::Goal goal;
-  goal.has_obs = true;
-  goal.obs = TinyObs(0, 0.2);
+  const rollout::Goal goal = TinyGoal();
   auto run = [&](const PolicyOptions& o) {
     auto p = LoadPolicies(g.dir, o)->Make();
     p->Reset(goal, 7);
@@ -477,10 +478,7 @@ TEST_CASE("Action chunks: k steps' labels are learned, a chunk is executed open 
     // the next chunk (equal again), step 4 and 5 execute it.
     auto factory = LoadPolicies(r.dir);
     auto p1 = factory->Make(), p2 = factory->Make();
-    rollout::Goal goal;
-    goal.has_obs = true;
-    goal.obs = TinyObs(0, 0.2);
-    goal.task = 1;
+    const rollout::Goal goal = TinyGoal(1);
     p1->Reset(goal, 7);
     p2->Reset(goal, 7);
     std::vector<robot::Action> a1, a2;
@@ -695,19 +693,26 @@ TEST_CASE("Memory estimate: the parameter count is the network's, the default co
   }
 }
 
-TEST_CASE("object_noise scales the input noise of the scene's features only, on the same random stream") {
+// The input noise of a 16 x 2 batch (rows: samples x steps) of method m's state model with one
+// config change, drawn from Rng(seed); *next = the stream's next word after it.
+static torch::Tensor NoiseWith(Method m, const std::function<void(CommonConfig&)>& change, uint64_t seed, uint64_t* next) {
   NetSpec spec;
-  spec.config = DefaultConfig(Method::kGcbc);
+  spec.config = DefaultConfig(m);
   spec.obs = ObsKind::kState;
-  const int F = FeatureDim(spec.config.common()), arm = ProprioDim(spec.config.common());
+  change(spec.config.common());
+  Rng rng(seed);
+  const torch::Tensor n = InputNoise(spec, 16, 2, rng).reshape({-1, FeatureDim(spec.config.common())});
+  *next = rng.NextU64();
+  return n;
+}
+
+TEST_CASE("object_noise scales the input noise of the scene's features only, on the same random stream") {
+  const CommonConfig& k = DefaultConfig(Method::kGcbc).common();
+  const int F = FeatureDim(k), arm = ProprioDim(k);
   REQUIRE(F == 28);
   REQUIRE(arm == 11);
   auto draw = [&](double object_noise, uint64_t* next) {
-    spec.config.common().object_noise = object_noise;
-    Rng rng(5);
-    const torch::Tensor n = InputNoise(spec, 16, 2, rng).reshape({-1, F});
-    *next = rng.NextU64();
-    return n;
+    return NoiseWith(Method::kGcbc, [&](CommonConfig& c) { c.object_noise = object_noise; }, 5, next);
   };
   uint64_t n1 = 0, n0 = 0, nh = 0;
   const torch::Tensor full = draw(1.0, &n1), none = draw(0.0, &n0), half = draw(0.5, &nh);
@@ -734,16 +739,10 @@ TEST_CASE("object_noise scales the input noise of the scene's features only, on 
 }
 
 TEST_CASE("block_pos_noise scales the block position's input noise only (-1 = object_noise), on the same random stream") {
-  NetSpec spec;
-  spec.config = DefaultConfig(Method::kLmp);
-  spec.obs = ObsKind::kState;
-  const int F = FeatureDim(spec.config.common()), arm = ProprioDim(spec.config.common());
+  const CommonConfig& k = DefaultConfig(Method::kLmp).common();
+  const int F = FeatureDim(k), arm = ProprioDim(k);
   auto draw = [&](double block_pos_noise, uint64_t* next) {
-    spec.config.common().block_pos_noise = block_pos_noise;
-    Rng rng(9);
-    const torch::Tensor n = InputNoise(spec, 16, 2, rng).reshape({-1, F});
-    *next = rng.NextU64();
-    return n;
+    return NoiseWith(Method::kLmp, [&](CommonConfig& c) { c.block_pos_noise = block_pos_noise; }, 9, next);
   };
   uint64_t nd = 0, n0 = 0, n2 = 0;
   const torch::Tensor def = draw(-1.0, &nd), zero = draw(0.0, &n0), twice = draw(2.0, &n2);
