@@ -87,10 +87,7 @@ class NetPolicy : public rollout::Policy {
       }
       torch::Tensor mu, lv;
       net_->Recognize(net_->Features(st, torch::Tensor()), &mu, &lv);
-      const int64_t Z = mu.size(-1);
-      std::vector<float> e(static_cast<size_t>(Z));
-      for (auto& x : e) x = static_cast<float>(rng_.Normal());
-      z_ = opt_.plan_mean ? mu : mu + torch::exp(0.5 * lv) * torch::from_blob(e.data(), {1, Z}).clone();
+      z_ = DrawPlan(mu, lv);
       plan_fixed_ = true;
     }
     if (opt_.chunk_exec > net_->spec().config.common().chunk)
@@ -125,14 +122,7 @@ class NetPolicy : public rollout::Policy {
       if (spec.method() == Method::kLmp && !plan_fixed_) {
         torch::Tensor mu, lv;
         net_->Propose(f.select(1, 0), goal_emb_, &mu, &lv);
-        if (opt_.plan_mean) {
-          z_ = mu;
-        } else {
-          const int64_t Z = mu.size(-1);
-          std::vector<float> e(static_cast<size_t>(Z));
-          for (auto& x : e) x = static_cast<float>(rng_.Normal());
-          z_ = mu + torch::exp(0.5 * lv) * torch::from_blob(e.data(), {1, Z}).clone();
-        }
+        z_ = DrawPlan(mu, lv);
       }
     }
     const int64_t K = c.chunk, exec = opt_.chunk_exec > 0 ? opt_.chunk_exec : c.chunk_exec > 0 ? c.chunk_exec : c.chunk;
@@ -214,6 +204,15 @@ class NetPolicy : public rollout::Policy {
 
  private:
   std::map<int, Net> nets_;
+  // A plan from a diagonal Gaussian (mu, log-variance): its mean with plan_mean, else one sample.
+  torch::Tensor DrawPlan(const torch::Tensor& mu, const torch::Tensor& lv) {
+    if (opt_.plan_mean) return mu;
+    const int64_t Z = mu.size(-1);
+    std::vector<float> e(static_cast<size_t>(Z));
+    for (auto& x : e) x = static_cast<float>(rng_.Normal());
+    return mu + torch::exp(0.5 * lv) * torch::from_blob(e.data(), {1, Z}).clone();
+  }
+
   PolicyOptions opt_;
   Net net_{nullptr};
   Rng rng_;
