@@ -105,6 +105,7 @@ void CommonFields(CommonConfig& c, std::vector<Field>& f) {
   I("vel_frames", c.vel_frames, 0, 30);
   D("relative_pos", c.relative_pos, 0.0, 1.0);
   D("relative_rot", c.relative_rot, 0.0, 3.2);
+  I("relative_observed", c.relative_observed, 0, 1);
   D("max_target_m", c.max_target_m, 0.0, 10.0);
   D("sample_noise", c.sample_noise, 0.0, 10.0);
   I("finger_mode", c.finger_mode, 0, 1);
@@ -211,6 +212,11 @@ void ValidateConfig(const AnyConfig& config, const std::string& where) {
   if (c.method == Method::kLmp && c.lmp.beta >= 1.0) Fail(where, "key 'beta': must be < 1");
   if (k.approach_hi < k.approach_lo)
     Fail(where, "key 'approach_hi': " + Num(k.approach_hi) + " is below approach_lo " + Num(k.approach_lo));
+  if (k.relative_observed && k.relative_pos <= 0)
+    Fail(where, "key 'relative_observed': needs relative targets (relative_pos > 0)");
+  if (k.relative_observed && k.relative_rot > 0 && k.rot_features)
+    Fail(where, "key 'relative_observed': relative orientation targets (relative_rot > 0) need Euler features "
+                "(rot_features 0): the noised rotation-matrix input has no Euler angles to be relative to");
   if (!k.policy_mlp && k.policy_frames != 0)
     Fail(where, "key 'policy_frames': a recurrent policy (policy_mlp 0) trains on whole windows: set it to 0");
   if (k.policy_frames > k.kappa_low - 1)

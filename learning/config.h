@@ -156,6 +156,15 @@ struct CommonConfig {
   // validation split relative targets did worse in closed loop (docs/learning.md).
   double relative_pos = 0.0;
   double relative_rot = 0.0;
+  // relative_observed = 1 (with relative_pos > 0): a relative target is the offset from the pose
+  // the policy reads - in training its input with the input noise added, in metres (radians) -
+  // not from the recorded pose. With the recorded pose as the reference, a noised input cannot tell
+  // the policy how far it is off the path, so it learns the motion but never the way back (the
+  // relative runs failed at once); with the observed pose the label is the absolute target seen
+  // from the input, as informative as an absolute label, on bins as fine as the relative range.
+  // The orientation is relative to the observed one only with Euler features (rot_features 0).
+  // 0 = the recorded pose.
+  int relative_observed = 0;
   // Inference: a position target further than max_target_m from the observed end effector is
   // pulled in to that distance along the same direction (0 = never). The arm's IK is local: a
   // target half a metre away (a far tail sample of the mixture) can leave it in a local minimum,

@@ -369,7 +369,7 @@ std::vector<int> RecogOffsets(const NetSpec& spec, int kappa) {
 
 Batch MakeBatch(const std::vector<EpisodeData>& eps, const std::vector<Window>& ws,
                 const std::vector<std::vector<int>>& po, const std::vector<int>& ro, bool with_task,
-                const NetSpec& spec, const std::vector<StateOverrides>* overrides) {
+                const NetSpec& spec, const std::vector<StateOverrides>* overrides, const torch::Tensor* noise) {
   const CommonConfig& c = spec.config.common();
   const int64_t B = static_cast<int64_t>(ws.size()), P = static_cast<int64_t>(po.front().size());
   const int64_t K = c.chunk;
@@ -392,6 +392,18 @@ Batch MakeBatch(const std::vector<EpisodeData>& eps, const std::vector<Window>& 
       }
     }
     tasks[i] = e.task;
+  }
+  if (c.relative_observed && noise && noise->defined()) {
+    // The reference pose of a relative label is the one the policy reads: the recorded pose plus
+    // the input noise in physical units (features 0-2 are the position in every layout; with
+    // Euler features, 3-5 are the orientation).
+    const int dims = c.rot_features ? 3 : 6;
+    const auto& sd = spec.norm.std;
+    const float* n = noise->data_ptr<float>();
+    const int64_t F = noise->size(-1);
+    float* r = raw.data_ptr<float>();
+    for (int64_t i = 0; i < B * P; ++i)
+      for (int k = 0; k < dims; ++k) r[i * kStateDim + k] += static_cast<float>(double(n[i * F + k]) * sd[k]);
   }
   b.actions = NormalizeActions(acts, raw, c, spec.range).reshape({B, P, K * kActionDim});
   if (c.vel_frames > 0) {

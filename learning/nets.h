@@ -123,10 +123,12 @@ torch::Tensor InputNoise(const NetSpec& spec, int64_t B, int64_t P, Rng& rng);
 // steps windows[i].start + policy_offsets[i][j], and plan recognition reads the steps at
 // recog_offsets (the same for every window: one kappa per batch; empty = none). `overrides`
 // (one list per window, or null) replaces state values in every frame of its window before the
-// features are computed (CommonConfig::object_swap).
+// features are computed (CommonConfig::object_swap). `noise` (the batch's InputNoise, or null):
+// with relative_observed the relative labels are taken from the noised pose (CommonConfig).
 Batch MakeBatch(const std::vector<EpisodeData>& eps, const std::vector<Window>& windows,
                 const std::vector<std::vector<int>>& policy_offsets, const std::vector<int>& recog_offsets,
-                bool with_task, const NetSpec& spec, const std::vector<StateOverrides>* overrides = nullptr);
+                bool with_task, const NetSpec& spec, const std::vector<StateOverrides>* overrides = nullptr,
+                const torch::Tensor* noise = nullptr);
 
 // Policies over trained networks (learning/policies.h): bc keys its nets by task, others by -1.
 std::unique_ptr<rollout::PolicyFactory> PoliciesFromNets(std::map<int, Net> nets, const PolicyOptions& opt);

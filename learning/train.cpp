@@ -115,8 +115,11 @@ Drawn Draw(const std::vector<EpisodeData>& eps, const WindowSampler& ws, Rng& rn
   }
   const std::vector<int> ro = RecogOffsets(spec, kappa);
   Drawn d;
-  d.batch = MakeBatch(eps, w, po, ro, spec.method() == Method::kMtbc, spec, swap ? &swaps : nullptr);
-  d.batch.noise = InputNoise(spec, c.batch, static_cast<int64_t>(po.front().size()), rng);
+  // The noise is drawn before the batch is made (MakeBatch draws nothing: the stream is that of
+  // before), so that relative_observed can take the labels from the noised pose.
+  const torch::Tensor noise = InputNoise(spec, c.batch, static_cast<int64_t>(po.front().size()), rng);
+  d.batch = MakeBatch(eps, w, po, ro, spec.method() == Method::kMtbc, spec, swap ? &swaps : nullptr, &noise);
+  d.batch.noise = noise;
   if (spec.method() == Method::kLmp) d.eps = Noise(rng, c.batch, spec.config.lmp.z_dim);
   // prior_noise > 0 (lmp): the proposal's current state gets that share of the input noise, drawn
   // after everything else (off: no draw, the stream is unchanged).

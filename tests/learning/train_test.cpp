@@ -206,6 +206,64 @@ TEST_CASE("approach_keep: 1 is the default's bytes, below 1 other weights; a ban
   CHECK_THROWS_WITH(ValidateConfig(c, "my.json"), Catch::StartsWith("my.json: key 'approach_hi'"));
 }
 
+TEST_CASE("relative_observed: relative labels are offsets from the noised pose the policy reads; off, from the recorded one") {
+  const TrainData td = LoadTrainData(Shared().play, Method::kGcbc, ObsKind::kState);
+  auto spec_with = [&](int observed) {
+    NetSpec spec;
+    spec.config = ParseConfig(Method::kGcbc, TinyConfig(Method::kGcbc), "tiny");
+    spec.obs = ObsKind::kState;
+    CommonConfig& c = spec.config.common();
+    c.relative_pos = 0.12;
+    c.relative_observed = observed;
+    c.state_noise = 0.1;
+    spec.norm = ComputeNormalizer(td.train, c);
+    spec.range = ComputeActionRange(td.train, c);
+    return spec;
+  };
+  const NetSpec rec = spec_with(0), obs = spec_with(1);
+  const WindowSampler ws({120}, 12, 12);
+  Rng r(4);
+  const std::vector<Window> w = {ws.Draw(r, 12), ws.Draw(r, 12), ws.Draw(r, 12)};
+  const std::vector<std::vector<int>> po = {{0, 3}, {5, 1}, {2, 7}};
+  Rng nr(8);
+  const torch::Tensor noise = InputNoise(obs, 3, 2, nr);
+  REQUIRE(noise.defined());
+  const Batch clean = MakeBatch(td.train, w, po, {}, false, rec);
+  const Batch rec_noised = MakeBatch(td.train, w, po, {}, false, rec, nullptr, &noise);
+  const Batch obs_noised = MakeBatch(td.train, w, po, {}, false, obs, nullptr, &noise);
+  const Batch obs_clean = MakeBatch(td.train, w, po, {}, false, obs);
+  CHECK(torch::equal(clean.actions, rec_noised.actions));  // off: the noise does not move the labels
+  CHECK(torch::equal(clean.actions, obs_clean.actions));   // no noise: the same reference
+  const auto a = clean.actions.accessor<float, 3>(), b = obs_noised.actions.accessor<float, 3>();
+  const auto n = noise.accessor<float, 3>();
+  int shifted = 0;
+  for (int64_t i = 0; i < 3; ++i)
+    for (int64_t j = 0; j < 2; ++j)
+      for (int k = 0; k < kActionDim; ++k) {
+        if (k < 3) {
+          // (a - (ee + n sd)) / r = the recorded pose's label minus n sd / r (inside [-1, 1]).
+          const double want = std::clamp(double(a[i][j][k]) - double(n[i][j][k]) * obs.norm.std[k] / 0.12, -1.0, 1.0);
+          CHECK(b[i][j][k] == Approx(want).margin(1e-5));
+          shifted += std::abs(b[i][j][k] - a[i][j][k]) > 1e-4 ? 1 : 0;
+        } else {
+          CHECK(b[i][j][k] == a[i][j][k]);  // orientation (rotation-matrix input) and fingers: absolute
+        }
+      }
+  CHECK(shifted > 6);
+  // Refused: without relative targets, and with relative orientation on rotation-matrix features.
+  AnyConfig c = DefaultConfig(Method::kGcbc);
+  c.common().relative_observed = 1;
+  CHECK_THROWS_WITH(ValidateConfig(c, "my.json"), Catch::StartsWith("my.json: key 'relative_observed': needs"));
+  c.common().relative_pos = 0.1;
+  ValidateConfig(c, "my.json");
+  c.common().relative_rot = 0.5;
+  CHECK_THROWS_WITH(ValidateConfig(c, "my.json"), Catch::Contains("rot_features 0"));
+  // Training: the default's bytes are unchanged by the key's existence; on, other weights.
+  const std::string rel = ModelBytes("relobs_off", Method::kGcbc, ", \"relative_pos\": 0.12, \"state_noise\": 0.1");
+  CHECK(rel != ModelBytes("relobs_on", Method::kGcbc,
+                          ", \"relative_pos\": 0.12, \"state_noise\": 0.1, \"relative_observed\": 1"));
+}
+
 TEST_CASE("prior_noise (lmp): the proposal's noised state changes the weights; 0 changes nothing") {
   const std::string noise = ", \"state_noise\": 0.1";  // the tiny config has none
   const std::string off = ModelBytes("prior_noise_off", Method::kLmp, noise);
