@@ -26,7 +26,7 @@ struct EvalConfig {
   double max_target_m = -1;                      // >= 0: overrides the models' max_target_m
   int chunk_exec = 0;                            // > 0: overrides the models' chunk_exec
   int replan_every = 0;                          // > 0: overrides Play-LMP's replan_every
-  double target_gain = 1.0;                      // learned policies: position offset from the end effector times this
+  double target_gain = -1;                       // >= 0: overrides the models' target_gain (position offset times this)
   int action_samples = 1;                        // > 1: learned policies act with the mean of this many samples
   EvalOptions eval;                              // seed, horizon, levels, stop_on_success, shard, threads
 };

@@ -107,6 +107,8 @@ void CommonFields(CommonConfig& c, std::vector<Field>& f) {
   D("relative_rot", c.relative_rot, 0.0, 3.2);
   I("relative_observed", c.relative_observed, 0, 1);
   D("max_target_m", c.max_target_m, 0.0, 10.0);
+  D("target_gain", c.target_gain, 0.0, 10.0);
+  D("target_gain_rot", c.target_gain_rot, 0.0, 10.0);
   D("sample_noise", c.sample_noise, 0.0, 10.0);
   I("finger_mode", c.finger_mode, 0, 1);
   D("action_smooth", c.action_smooth, 0.0, 0.99);

@@ -186,9 +186,19 @@ class NetPolicy : public rollout::Policy {
       last_ = a;
     }
     ++t_;
-    if (opt_.target_gain != 1.0) {
+    const double gain = opt_.target_gain >= 0 ? opt_.target_gain : c.target_gain;
+    if (gain != 1.0) {
       const robot::ActionBounds& b = robot::Bounds();
-      for (int k = 0; k < 3; ++k) a[k] = std::clamp(sv[k] + opt_.target_gain * (a[k] - sv[k]), b.lo[k], b.hi[k]);
+      for (int k = 0; k < 3; ++k) a[k] = std::clamp(sv[k] + gain * (a[k] - sv[k]), b.lo[k], b.hi[k]);
+    }
+    if (c.target_gain_rot != 1.0) {
+      const robot::ActionBounds& b = robot::Bounds();
+      for (int k = 3; k < 6; ++k) {
+        const double d = a[k] - sv[k], wrapped = d - 2.0 * M_PI * std::floor((d + M_PI) / (2.0 * M_PI));
+        a[k] = sv[k] + c.target_gain_rot * wrapped;
+        if (k == 5) a[k] -= 2.0 * M_PI * std::floor((a[k] + M_PI) / (2.0 * M_PI));
+        a[k] = std::clamp(a[k], b.lo[k], b.hi[k]);
+      }
     }
     const double max_target = opt_.max_target_m >= 0 ? opt_.max_target_m : c.max_target_m;
     if (max_target > 0) {

@@ -28,8 +28,9 @@ struct PolicyOptions {
   int finger_mode = -1;      // >= 0: overrides the model's finger_mode (learning/config.h)
   double action_smooth = -1; // >= 0: overrides the model's action_smooth
   double max_target_m = -1;  // >= 0: overrides the model's max_target_m (0 = no clamp)
-  double target_gain = 1.0;  // the position target's offset from the end effector times this (before
-                             // the clamp; then kept inside robot::Bounds()); 1 = as drawn
+  double target_gain = -1;   // >= 0: overrides the model's target_gain (the position target's offset
+                             // from the end effector times this, before the clamp; then kept inside
+                             // robot::Bounds()); 1 = as drawn
   int action_samples = 1;    // > 1: the executed action is the mean of this many independent samples
                              // (per dimension, rounded to a bin): less jitter, the same expected target
   bool plan_from_demo = false;  // lmp diagnostics: the plan is one sample of plan recognition over the

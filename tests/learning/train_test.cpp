@@ -520,6 +520,46 @@ TEST_CASE("action_smooth, finger_mode, max_target_m, target_gain and action_samp
   CHECK(many < one / 4);
 }
 
+TEST_CASE("target_gain and target_gain_rot in a model's config scale its drawn pose targets; pg-eval's option overrides the position's") {
+  Data& d = Shared();
+  const std::string keys = "\"max_target_m\": 0.0";
+  const Run plain = TrainTiny(d.dir.path, "gain_plain", Method::kGcbc, d.play, 20, 1, ObsKind::kState, {}, keys);
+  const Run gained = TrainTiny(d.dir.path, "gain_model", Method::kGcbc, d.play, 20, 1, ObsKind::kState, {},
+                               keys + ", \"target_gain\": 0.25, \"target_gain_rot\": 0.5");
+  // The inference keys do not change training: the same weights.
+  CHECK(test::ReadBytes(plain.dir + "/model.pt") == test::ReadBytes(gained.dir + "/model.pt"));
+  auto run = [&](const std::string& dir, const PolicyOptions& o) {
+    auto p = LoadPolicies(dir, o)->Make();
+    p->Reset(TinyGoal(), 7);
+    std::vector<robot::Action> a;
+    for (int t = 0; t < 12; ++t) a.push_back(p->Act(TinyObs(t, 0.005 * t)));
+    return a;
+  };
+  PolicyOptions def, one;
+  one.target_gain = 1.0;
+  const auto raw = run(plain.dir, def), g = run(gained.dir, def), g_pos1 = run(gained.dir, one);
+  const robot::ActionBounds& b = robot::Bounds();
+  bool rot_moved = false;
+  for (size_t t = 0; t < raw.size(); ++t) {
+    const auto o = TinyObs(static_cast<int64_t>(t), 0.005 * t).state;
+    for (int k = 0; k < 3; ++k) {
+      CHECK(g[t][k] == Approx(std::clamp(o[k] + 0.25 * (raw[t][k] - o[k]), b.lo[k], b.hi[k])).margin(1e-12));
+      CHECK(g_pos1[t][k] == raw[t][k]);  // the option overrides the model's position gain
+    }
+    for (int k = 3; k < 6; ++k) {
+      double dr = raw[t][k] - o[k];
+      dr -= 2.0 * M_PI * std::floor((dr + M_PI) / (2.0 * M_PI));
+      double dg = g[t][k] - o[k];
+      dg -= 2.0 * M_PI * std::floor((dg + M_PI) / (2.0 * M_PI));
+      if (std::clamp(o[k] + 0.5 * dr, b.lo[k], b.hi[k]) == o[k] + 0.5 * dr) CHECK(dg == Approx(0.5 * dr).margin(1e-9));
+      CHECK(g_pos1[t][k] == g[t][k]);  // the orientation's gain stays the model's
+      rot_moved = rot_moved || std::abs(dr) > 1e-6;
+    }
+    CHECK(g[t][kActionDim - 1] == raw[t][kActionDim - 1]);  // the fingers as drawn
+  }
+  CHECK(rot_moved);
+}
+
 TEST_CASE("Action chunks: k steps' labels are learned, a chunk is executed open loop for chunk_exec steps") {
   Data& d = Shared();
   const std::string keys = R"("chunk": 4, "chunk_exec": 3, "max_target_m": 0.0)";
