@@ -130,6 +130,12 @@ struct CommonConfig {
   // the arm H steps ahead of the data's pace and it cuts corners into the desk (BC on the
   // validation split, docs/learning.md). 0 = the recorded actions.
   int label_lead = 0;
+  // Action labels: with label_gain = K the pose part of a label is the pose plus K times the
+  // recorded target's offset from it (applied after label_lead), to be executed with target_gain
+  // 1 / K: the offset that carries the direction of motion spans K times as many bins and the
+  // policy's scatter about it is divided by K when executed, without a lead's corner cutting.
+  // 1 = the labels as recorded (or led).
+  double label_gain = 1.0;
   // Bins: with data_range = 1 the absolute action dimensions are binned over the range the
   // training actions use (plus a 10% margin, inside robot::Bounds()), not the whole workspace.
   int data_range = 1;

@@ -94,6 +94,10 @@ Normalizer ComputeNormalizer(const std::vector<EpisodeData>& eps, const CommonCo
 // Relabels the pose part of every action with the end-effector pose `lead` steps later (see
 // CommonConfig::label_lead); lead = 0 leaves the episodes as they are.
 void RelabelLead(std::vector<EpisodeData>* eps, int lead);
+// Magnifies the pose part of every action's offset from the step's pose by `gain` (see
+// CommonConfig::label_gain): position a = s + gain (a - s), orientation likewise on the wrapped
+// difference (yaw wrapped again). gain = 1 leaves the episodes as they are.
+void RelabelGain(std::vector<EpisodeData>* eps, double gain);
 
 // The range the MODL bins cover per action dimension: robot::Bounds(), or with c.data_range the
 // training actions' range widened by 10% of its span on each side (at least 1 cm / 0.05 rad /

@@ -473,6 +473,7 @@ void Train(const TrainOptions& in) {
                 resume ? in.resume + "/config.json" : (o.config_path.empty() ? std::string("the default config") : o.config_path));
   }
   RelabelLead(&td.train, r.config.common().label_lead);  // once, before any per-task split
+  RelabelGain(&td.train, r.config.common().label_gain);
   if (r.config.common().glue_episodes && UsesPlay(o.method) && td.train.size() > 1) {
     EpisodeData all;
     all.name = "glued";
@@ -485,6 +486,7 @@ void Train(const TrainOptions& in) {
     else Fail(o.data, "glue_episodes: state observations only");
   }
   RelabelLead(&td.val, r.config.common().label_lead);
+  RelabelGain(&td.val, r.config.common().label_gain);
   if (o.method == Method::kBc)
     for (int t : tasks) {
       bool any = false;

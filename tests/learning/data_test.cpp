@@ -322,6 +322,32 @@ TEST_CASE("Object swaps: only objects that hold still over the window and its ma
   CHECK(DrawObjectSwap(eps, index, Window{0, 0, 10}, c, rng).empty());
 }
 
+TEST_CASE("Label gain: the pose label's offset from the pose is magnified, the fingers as recorded; 1 changes nothing") {
+  test::TempDir dir;
+  const std::string play = (dir.path / "play.h5").string();
+  test::WriteTinyPlay(play, 2, 30);
+  const TrainData p = LoadTrainData(play, Method::kGcbc, ObsKind::kState);
+  const std::vector<EpisodeData> orig = p.train;
+  std::vector<EpisodeData> eps = orig, same = orig;
+  RelabelGain(&eps, 4.0);
+  RelabelGain(&same, 1.0);
+  CHECK(same[0].actions == orig[0].actions);
+  auto wrap = [](double x) { return x - 2.0 * M_PI * std::floor((x + M_PI) / (2.0 * M_PI)); };
+  const EpisodeData& e = eps[0];
+  bool moved = false;
+  for (int64_t t = 0; t < e.n; ++t) {
+    for (int k = 0; k < 6; ++k) {
+      const double s = e.state[t * kStateDim + k];
+      const double want = double(orig[0].actions[t * kActionDim + k]) - s, got = double(e.actions[t * kActionDim + k]) - s;
+      if (k < 3) CHECK(got == Approx(4.0 * want).margin(1e-5));
+      else CHECK(wrap(got) == Approx(wrap(4.0 * wrap(want))).margin(1e-5));
+      moved = moved || std::abs(want) > 1e-4;
+    }
+    for (int k = 6; k < 8; ++k) CHECK(e.actions[t * kActionDim + k] == orig[0].actions[t * kActionDim + k]);
+  }
+  CHECK(moved);
+}
+
 TEST_CASE("Label lead and the action range: pose labels from H steps later, bins over the data's range") {
   test::TempDir dir;
   const std::string play = (dir.path / "play.h5").string();
