@@ -340,16 +340,17 @@ void RelabelLead(std::vector<EpisodeData>* eps, int lead) {
     }
 }
 
+double WrapAngle(double x) { return x - 2.0 * M_PI * std::floor((x + M_PI) / (2.0 * M_PI)); }
+
 void RelabelGain(std::vector<EpisodeData>* eps, double gain) {
   if (gain == 1.0) return;
-  auto wrap = [](double x) { return x - 2.0 * M_PI * std::floor((x + M_PI) / (2.0 * M_PI)); };
   for (auto& e : *eps)
     for (int64_t t = 0; t < e.n; ++t)
       for (int k = 0; k < 6; ++k) {
         float& a = e.actions[t * kActionDim + k];
         const double s = e.state[t * kStateDim + k];
-        double v = k < 3 ? s + gain * (double(a) - s) : s + gain * wrap(double(a) - s);
-        if (k == 5) v = wrap(v);
+        double v = k < 3 ? s + gain * (double(a) - s) : s + gain * WrapAngle(double(a) - s);
+        if (k == 5) v = WrapAngle(v);
         a = static_cast<float>(v);
       }
 }

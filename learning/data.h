@@ -94,6 +94,9 @@ Normalizer ComputeNormalizer(const std::vector<EpisodeData>& eps, const CommonCo
 // Relabels the pose part of every action with the end-effector pose `lead` steps later (see
 // CommonConfig::label_lead); lead = 0 leaves the episodes as they are.
 void RelabelLead(std::vector<EpisodeData>* eps, int lead);
+// An angle wrapped to [-pi, pi).
+double WrapAngle(double x);
+
 // Magnifies the pose part of every action's offset from the step's pose by `gain` (see
 // CommonConfig::label_gain): position a = s + gain (a - s), orientation likewise on the wrapped
 // difference (yaw wrapped again). gain = 1 leaves the episodes as they are.

@@ -253,7 +253,6 @@ namespace {
 std::array<double, kActionDim> RelativeRange(const CommonConfig& c) {
   return {c.relative_pos, c.relative_pos, c.relative_pos, c.relative_rot, c.relative_rot, c.relative_rot, 0.0, 0.0};
 }
-double WrapPi(double x) { return x - 2.0 * M_PI * std::floor((x + M_PI) / (2.0 * M_PI)); }
 }  // namespace
 
 torch::Tensor NormalizeActions(const torch::Tensor& a, const torch::Tensor& states, const CommonConfig& c,
@@ -279,7 +278,7 @@ void DenormalizeAction(const double* x, const float* state, const CommonConfig& 
   for (int k = 0; k < kActionDim; ++k) {
     if (r[k] > 0) {
       a[k] = static_cast<double>(state[k]) + x[k] * r[k];
-      if (k == 5) a[k] = WrapPi(a[k]);
+      if (k == 5) a[k] = WrapAngle(a[k]);
     } else {
       a[k] = ar.lo[k] + (x[k] + 1.0) * 0.5 * (ar.hi[k] - ar.lo[k]);
     }

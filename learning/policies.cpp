@@ -194,9 +194,8 @@ class NetPolicy : public rollout::Policy {
     if (c.target_gain_rot != 1.0) {
       const robot::ActionBounds& b = robot::Bounds();
       for (int k = 3; k < 6; ++k) {
-        const double d = a[k] - sv[k], wrapped = d - 2.0 * M_PI * std::floor((d + M_PI) / (2.0 * M_PI));
-        a[k] = sv[k] + c.target_gain_rot * wrapped;
-        if (k == 5) a[k] -= 2.0 * M_PI * std::floor((a[k] + M_PI) / (2.0 * M_PI));
+        a[k] = sv[k] + c.target_gain_rot * WrapAngle(a[k] - sv[k]);
+        if (k == 5) a[k] = WrapAngle(a[k]);
         a[k] = std::clamp(a[k], b.lo[k], b.hi[k]);
       }
     }
