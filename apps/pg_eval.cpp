@@ -110,7 +110,7 @@ int EvalMain(int argc, char** argv) {
                  "samples of the action distribution, per dimension (1 = one sample)")->capture_default_str()->check(apps::Int(1, 1000));
   app.add_option("--target-gain", o.target_gain, "Learned policies: scale the drawn position target's offset from the "
                  "end effector by this (before --max-target; kept inside the action bounds; default: the model's target_gain, 1 "
-                 "unless it was trained with leading labels)")->check(apps::Num(0.0, 10.0));
+                 "unless it was trained with leading or magnified labels)")->check(apps::Num(0.0, 10.0));
   app.add_flag("--plan-from-demo", o.eval.plan_from_demo, "Play-LMP, diagnostics: the plan is one sample of plan "
                "recognition over the instance's demo (with --plan-mean its mean), kept for the whole episode; "
                "the proposal is not used. Not the paper's protocol (the demo is not known at test time)");

@@ -178,10 +178,9 @@ struct CommonConfig {
   double max_target_m = 0.1;
   // Inference: the drawn position target's offset from the observed end effector is scaled by
   // target_gain (before the max_target_m clamp; pg-eval --target-gain overrides it), the
-  // orientation's offset (wrapped) by target_gain_rot. Meant for label_lead = H: a label is the
-  // pose H steps ahead, whose direction is resolved where the recorded target's (a fraction of a
-  // bin from the pose) is not; executing 1/H of its offset per step keeps the data's pace instead of
-  // running H steps ahead. 1 = the target as drawn.
+  // orientation's offset (wrapped) by target_gain_rot. Meant for label_lead = H (a label is the
+  // pose H steps ahead; executing 1/H of its offset per step keeps the data's pace instead of
+  // running H steps ahead) and label_gain = K (executed at 1/K). 1 = the target as drawn.
   double target_gain = 1.0;
   double target_gain_rot = 1.0;
   // Inference: actions are drawn from the mixture with the drawn component's logistic noise

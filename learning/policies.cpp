@@ -186,15 +186,15 @@ class NetPolicy : public rollout::Policy {
       last_ = a;
     }
     ++t_;
+    // The pose target's offset from the observed pose times the gains (position, orientation
+    // wrapped), kept inside robot::Bounds().
     const double gain = opt_.target_gain >= 0 ? opt_.target_gain : c.target_gain;
-    if (gain != 1.0) {
+    if (gain != 1.0 || c.target_gain_rot != 1.0) {
       const robot::ActionBounds& b = robot::Bounds();
-      for (int k = 0; k < 3; ++k) a[k] = std::clamp(sv[k] + gain * (a[k] - sv[k]), b.lo[k], b.hi[k]);
-    }
-    if (c.target_gain_rot != 1.0) {
-      const robot::ActionBounds& b = robot::Bounds();
-      for (int k = 3; k < 6; ++k) {
-        a[k] = sv[k] + c.target_gain_rot * WrapAngle(a[k] - sv[k]);
+      for (int k = 0; k < 6; ++k) {
+        const double g = k < 3 ? gain : c.target_gain_rot;
+        if (g == 1.0) continue;
+        a[k] = k < 3 ? sv[k] + g * (a[k] - sv[k]) : sv[k] + g * WrapAngle(a[k] - sv[k]);
         if (k == 5) a[k] = WrapAngle(a[k]);
         a[k] = std::clamp(a[k], b.lo[k], b.hi[k]);
       }

@@ -472,8 +472,12 @@ void Train(const TrainOptions& in) {
     CheckMemory(EstimateTraining(r.config, o.obs, td.h, td.w, longest),
                 resume ? in.resume + "/config.json" : (o.config_path.empty() ? std::string("the default config") : o.config_path));
   }
-  RelabelLead(&td.train, r.config.common().label_lead);  // once, before any per-task split
-  RelabelGain(&td.train, r.config.common().label_gain);
+  // The labels as the config asks (label_lead, then label_gain), once, before any per-task split.
+  auto relabel = [&](std::vector<EpisodeData>* eps) {
+    RelabelLead(eps, r.config.common().label_lead);
+    RelabelGain(eps, r.config.common().label_gain);
+  };
+  relabel(&td.train);
   if (r.config.common().glue_episodes && UsesPlay(o.method) && td.train.size() > 1) {
     EpisodeData all;
     all.name = "glued";
@@ -485,8 +489,7 @@ void Train(const TrainOptions& in) {
     if (td.h == 0) td.train = {std::move(all)};
     else Fail(o.data, "glue_episodes: state observations only");
   }
-  RelabelLead(&td.val, r.config.common().label_lead);
-  RelabelGain(&td.val, r.config.common().label_gain);
+  relabel(&td.val);
   if (o.method == Method::kBc)
     for (int t : tasks) {
       bool any = false;

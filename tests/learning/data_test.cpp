@@ -332,7 +332,6 @@ TEST_CASE("Label gain: the pose label's offset from the pose is magnified, the f
   RelabelGain(&eps, 4.0);
   RelabelGain(&same, 1.0);
   CHECK(same[0].actions == orig[0].actions);
-  auto wrap = [](double x) { return x - 2.0 * M_PI * std::floor((x + M_PI) / (2.0 * M_PI)); };
   const EpisodeData& e = eps[0];
   bool moved = false;
   for (int64_t t = 0; t < e.n; ++t) {
@@ -340,7 +339,7 @@ TEST_CASE("Label gain: the pose label's offset from the pose is magnified, the f
       const double s = e.state[t * kStateDim + k];
       const double want = double(orig[0].actions[t * kActionDim + k]) - s, got = double(e.actions[t * kActionDim + k]) - s;
       if (k < 3) CHECK(got == Approx(4.0 * want).margin(1e-5));
-      else CHECK(wrap(got) == Approx(wrap(4.0 * wrap(want))).margin(1e-5));
+      else CHECK(WrapAngle(got) == Approx(WrapAngle(4.0 * WrapAngle(want))).margin(1e-5));
       moved = moved || std::abs(want) > 1e-4;
     }
     for (int k = 6; k < 8; ++k) CHECK(e.actions[t * kActionDim + k] == orig[0].actions[t * kActionDim + k]);

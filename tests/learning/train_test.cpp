@@ -540,6 +540,7 @@ TEST_CASE("target_gain and target_gain_rot in a model's config scale its drawn p
   const auto raw = run(plain.dir, def), g = run(gained.dir, def), g_pos1 = run(gained.dir, one);
   const robot::ActionBounds& b = robot::Bounds();
   bool rot_moved = false;
+  int rot_checked = 0;  // orientation values whose halved offset stays inside the bounds
   for (size_t t = 0; t < raw.size(); ++t) {
     const auto o = TinyObs(static_cast<int64_t>(t), 0.005 * t).state;
     for (int k = 0; k < 3; ++k) {
@@ -547,17 +548,18 @@ TEST_CASE("target_gain and target_gain_rot in a model's config scale its drawn p
       CHECK(g_pos1[t][k] == raw[t][k]);  // the option overrides the model's position gain
     }
     for (int k = 3; k < 6; ++k) {
-      double dr = raw[t][k] - o[k];
-      dr -= 2.0 * M_PI * std::floor((dr + M_PI) / (2.0 * M_PI));
-      double dg = g[t][k] - o[k];
-      dg -= 2.0 * M_PI * std::floor((dg + M_PI) / (2.0 * M_PI));
-      if (std::clamp(o[k] + 0.5 * dr, b.lo[k], b.hi[k]) == o[k] + 0.5 * dr) CHECK(dg == Approx(0.5 * dr).margin(1e-9));
+      const double dr = WrapAngle(raw[t][k] - o[k]), dg = WrapAngle(g[t][k] - o[k]);
+      if (std::clamp(o[k] + 0.5 * dr, b.lo[k], b.hi[k]) == o[k] + 0.5 * dr) {
+        CHECK(dg == Approx(0.5 * dr).margin(1e-9));
+        ++rot_checked;
+      }
       CHECK(g_pos1[t][k] == g[t][k]);  // the orientation's gain stays the model's
       rot_moved = rot_moved || std::abs(dr) > 1e-6;
     }
     CHECK(g[t][kActionDim - 1] == raw[t][kActionDim - 1]);  // the fingers as drawn
   }
   CHECK(rot_moved);
+  CHECK(rot_checked > 0);
 }
 
 TEST_CASE("Action chunks: k steps' labels are learned, a chunk is executed open loop for chunk_exec steps") {
