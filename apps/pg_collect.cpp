@@ -76,6 +76,11 @@ int CollectMain(int argc, char** argv) {
   op("--op-home", &oper.home_probability, "Probability of returning near the rest pose after a behaviour", 0, 1);
   op("--op-segment-min", &oper.segment_scale_min, "Each path segment's duration is scaled by U(min, max): min", 0.2, 5);
   op("--op-segment-max", &oper.segment_scale_max, "... max", 0.2, 5);
+  op("--op-exec-noise", &oper.exec_noise_m,
+     "Corrective play (DART): executed position target = the operator's + correlated noise of this std (m); "
+     "the unperturbed targets are stored as labels", 0, 0.1);
+  op("--op-exec-noise-rad", &oper.exec_noise_rad, "... the same on the orientation target (rad)", 0, 0.5);
+  op("--op-exec-noise-steps", &oper.exec_noise_steps, "... the noise's correlation time in control steps", 1, 1000);
   auto* random = app.add_subcommand("random", "Actions drawn uniformly from the action bounds");
   common(random);
   random->add_option("--minutes", c.minutes, "Collection time in minutes")->capture_default_str()->check(apps::Num(0.01, 10000));

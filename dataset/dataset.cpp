@@ -61,12 +61,14 @@ void ValidateEpisode(const Episode& e, const std::string& where, const std::stri
                   " values (" + std::to_string(n * cols) + "), got " + std::to_string(got));
   };
   size(e.actions.size(), kActionCols, "actions");
+  if (!e.labels.empty()) size(e.labels.size(), kActionCols, "labels");
   size(e.obs_state.size(), kObsCols, "obs/state");
   size(e.next_obs_state.size(), kObsCols, "next_obs/state");
   size(e.lights.size(), kLightCols, "obs/lights");
   size(e.rewards.size(), 1, "rewards");
   size(e.dones.size(), 1, "dones");
   CheckFinite(e.actions, kActionCols, where + "/actions");
+  CheckFinite(e.labels, kActionCols, where + "/labels");
   CheckFinite(e.obs_state, kObsCols, where + "/obs/state");
   CheckFinite(e.next_obs_state, kObsCols, where + "/next_obs/state");
   CheckFinite(e.rewards, 1, where + "/rewards");

@@ -11,6 +11,9 @@
 //                              obs_names (19 str), action_names (8 str)
 //   /data/<episode>            attrs: num_samples (i64), seed (u64), task (str; expert files only)
 //     actions                  N x 8  f64   the commanded action of step t, as given (not clipped)
+//     labels (optional)        N x 8  f64   corrective play only: the operator's unperturbed target
+//                                           of step t, where `actions` holds the perturbed one it
+//                                           executed (the learner trains on labels when present)
 //     obs/state                N x 19 f64   observation before action t (robot/control.h order)
 //     obs/ee_pos, obs/ee_rpy   N x 3  f64   columns 0-2, 3-5 of obs/state
 //     obs/gripper              N x 2  f64   columns 6-7
@@ -53,6 +56,7 @@ struct Episode {
   std::string name;  // "demo_0", "demo_1", ...
   int64_t num_samples = 0;
   std::vector<double> actions;         // N x 8, row-major
+  std::vector<double> labels;          // empty, or N x 8: the intended actions (corrective play)
   std::vector<double> obs_state;       // N x 19: observation before action t
   std::vector<double> next_obs_state;  // N x 19: observation after action t
   std::vector<uint8_t> lights;         // N x 3: lamp on/off before action t

@@ -382,6 +382,7 @@ Episode DatasetReader::Read(const std::string& name, bool images) const {
     e.seed = m.AttrNumber<uint64_t>(g, ep, "seed", H5T_INTEGER);
     if (info_.kind == "expert" || g.attrExists("task")) e.task = m.AttrString(g, ep, "task");
     e.actions = m.Array<double>(ep + "/actions", Kind::kF64, {n, kActionCols});
+    if (m.Exists(ep + "/labels")) e.labels = m.Array<double>(ep + "/labels", Kind::kF64, {n, kActionCols});
     e.obs_state = m.Array<double>(ep + "/obs/state", Kind::kF64, {n, kObsCols});
     CheckFinite(e.obs_state, kObsCols, path_ + ": " + ep + "/obs/state", info_.obs_names);
     for (const ObsKey& k : kObsKeys) {
@@ -408,6 +409,7 @@ Episode DatasetReader::Read(const std::string& name, bool images) const {
     e.next_obs_state = m.Array<double>(ep + "/next_obs/state", Kind::kF64, {n, kObsCols});
     CheckFinite(e.next_obs_state, kObsCols, path_ + ": " + ep + "/next_obs/state", info_.obs_names);
     CheckFinite(e.actions, kActionCols, path_ + ": " + ep + "/actions", info_.action_names);
+    CheckFinite(e.labels, kActionCols, path_ + ": " + ep + "/labels", info_.action_names);
     e.rewards = m.Array<double>(ep + "/rewards", Kind::kF64, {n});
     e.dones = m.Array<uint8_t>(ep + "/dones", Kind::kU8, {n});
     std::vector<hsize_t> kd;

@@ -104,6 +104,7 @@ void DatasetWriter::Add(const Episode& e) {
     AttrScalar<uint64_t>(g, "seed", H5::PredType::STD_U64LE, e.seed);
     if (!e.task.empty() || kind_ == "expert") AttrString(g, "task", e.task);
     WriteArray(g, "actions", e.actions.data(), {n, kActionCols});
+    if (!e.labels.empty()) WriteArray(g, "labels", e.labels.data(), {n, kActionCols});
     H5::Group obs = CreateGroup(g, "obs");
     WriteArray(obs, "state", e.obs_state.data(), {n, kObsCols});
     for (const ObsKey& k : kObsKeys) {

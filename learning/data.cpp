@@ -52,7 +52,9 @@ EpisodeData Convert(const dataset::Episode& e, const std::string& where, bool rg
     const auto s = rollout::StateVector(&e.obs_state[t * robot::kObsDim], &e.lights[t * robot::kLampCount]);
     for (int k = 0; k < kStateDim; ++k) d.state[t * kStateDim + k] = static_cast<float>(s[k]);
     for (int k = 0; k < kActionDim; ++k) {
-      const double a = std::clamp(e.actions[t * kActionDim + k], b.lo[k], b.hi[k]);
+      // Corrective play stores what the operator meant beside what was executed: the label.
+      const std::vector<double>& src = e.labels.empty() ? e.actions : e.labels;
+      const double a = std::clamp(src[t * kActionDim + k], b.lo[k], b.hi[k]);
       d.actions[t * kActionDim + k] = static_cast<float>(a);
     }
   }
@@ -95,6 +97,7 @@ TrainData LoadTrainData(const std::string& path, Method method, ObsKind obs, int
         if (task >= 0 && ti != task) continue;
       }
       if (e.num_samples < 2) continue;  // a window needs a current state and a goal
+      if (!e.labels.empty()) ++td.labelled;
       out.push_back(Convert(e, path, rgb, ti));
       if (rgb) {
         if (td.h == 0) {

@@ -39,6 +39,7 @@ struct TrainData {
   uint64_t file_hash = 0;
   std::vector<EpisodeData> train, val;
   int h = 0, w = 0;  // image size (rgb) or 0
+  int64_t labelled = 0;  // episodes whose labels (corrective play) are the training targets
 };
 
 // Reads the train and val splits (masks "train" / "val"; without a "train" mask every episode is

@@ -507,6 +507,7 @@ void Train(const TrainOptions& in) {
     j["data"] = fs::absolute(o.data).string();
     j["dataset_hash"] = HexDigest(td.file_hash);
     j["dataset_kind"] = td.kind;
+    j["action_labels"] = td.labelled > 0 ? "labels" : "actions";  // corrective play: the intended targets
     j["train_episodes"] = td.train.size();
     j["val_episodes"] = td.val.size();
     double mean_s, std_s;

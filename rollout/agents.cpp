@@ -1,5 +1,8 @@
 #include "rollout/agents.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "core/error.h"
 #include "robot/script.h"
 #include "rollout/seeds.h"
@@ -53,13 +56,33 @@ EpisodeSpec MakeExpertSpec(const tasks::Experts& experts, tasks::Task t, uint64_
 
 void PlayPolicy::Reset(const Goal&, uint64_t seed) {
   rng_ = Rng(seed);
+  noise_rng_ = Rng(SubSeed(seed, 7, 0));
+  noise_.fill(0.0);
   if (gen_) behaviours_ += gen_->behaviours_started(), retries_ += gen_->retries();
   gen_.emplace(c_, o_);  // a fresh operator: nothing carried over from the last episode
 }
 
 robot::Action PlayPolicy::Act(const Observation&) {
   if (!gen_) Fail("play", "Act() before Reset()");
-  return gen_->Next(env().state(), rng_);
+  label_ = gen_->Next(env().state(), rng_);
+  if (!(o_.exec_noise_m > 0 || o_.exec_noise_rad > 0)) return label_;
+  // Ornstein-Uhlenbeck: stationary standard deviation sigma, correlation time exec_noise_steps.
+  const double rho = std::exp(-1.0 / o_.exec_noise_steps);
+  const double k = std::sqrt(1.0 - rho * rho);
+  const robot::ActionBounds& b = robot::Bounds();
+  robot::Action a = label_;
+  for (int i = 0; i < 6; ++i) {
+    const double sigma = i < 3 ? o_.exec_noise_m : o_.exec_noise_rad;
+    noise_[i] = rho * noise_[i] + k * sigma * noise_rng_.Normal();
+    a[i] = std::clamp(label_[i] + noise_[i], b.lo[i], b.hi[i]);
+  }
+  return a;
+}
+
+bool PlayPolicy::Label(robot::Action* out) const {
+  if (!(o_.exec_noise_m > 0 || o_.exec_noise_rad > 0)) return false;
+  *out = label_;
+  return true;
 }
 
 robot::Action ReplayPolicy::Act(const Observation&) {

@@ -3,6 +3,7 @@
 // random actions and dataset replay (both pure: observations in, actions out).
 #pragma once
 
+#include <array>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -61,6 +62,7 @@ class PlayPolicy : public ScriptedPolicy {
   void Reset(const Goal& goal, uint64_t seed) override;
   robot::Action Act(const Observation& obs) override;
   std::string name() const override { return "play"; }
+  bool Label(robot::Action* out) const override;
   // Behaviours started and retries, over every episode since construction.
   int64_t behaviours_started() const { return behaviours_ + (gen_ ? gen_->behaviours_started() : 0); }
   int64_t retries() const { return retries_ + (gen_ ? gen_->retries() : 0); }
@@ -71,6 +73,11 @@ class PlayPolicy : public ScriptedPolicy {
   std::optional<tasks::PlayGenerator> gen_;
   int64_t behaviours_ = 0, retries_ = 0;
   Rng rng_;
+  // Corrective play: the perturbation's own stream (the operator's draws are those of unperturbed
+  // play), its current value, and the last unperturbed target.
+  Rng noise_rng_;
+  std::array<double, 6> noise_{};
+  robot::Action label_{};
 };
 
 // Actions drawn uniformly from robot::Bounds() every step (tasks::RandomAction).

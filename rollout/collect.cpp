@@ -295,6 +295,10 @@ void Validate(const CollectConfig& c) {
     if (c.oper.min_speed > c.oper.max_speed) Fail("operator.min_speed", "must not exceed operator.max_speed");
     if (c.oper.segment_scale_min > c.oper.segment_scale_max)
       Fail("operator.segment_scale_min", "must not exceed operator.segment_scale_max");
+    if (!(c.oper.exec_noise_m >= 0 && c.oper.exec_noise_m <= 0.1)) Fail("operator.exec_noise_m", "must be in [0, 0.1]");
+    if (!(c.oper.exec_noise_rad >= 0 && c.oper.exec_noise_rad <= 0.5)) Fail("operator.exec_noise_rad", "must be in [0, 0.5]");
+    if (!(c.oper.exec_noise_steps >= 1 && c.oper.exec_noise_steps <= 1000))
+      Fail("operator.exec_noise_steps", "must be in [1, 1000]");
   }
 }
 
@@ -309,7 +313,8 @@ std::string OperatorJson(const tasks::OperatorOptions& o) {
       {"home_probability", o.home_probability}, {"expert_share", o.expert_share},
       {"rest_seconds", o.rest_seconds},
       {"segment_scale_min", o.segment_scale_min}, {"segment_scale_max", o.segment_scale_max},
-      {"retry_boost", o.retry_boost}};
+      {"retry_boost", o.retry_boost}, {"exec_noise_m", o.exec_noise_m}, {"exec_noise_rad", o.exec_noise_rad},
+      {"exec_noise_steps", o.exec_noise_steps}};
   return j.dump();
 }
 

@@ -44,7 +44,8 @@ EpisodeResult RunEpisode(Env* env, Policy* policy, const EpisodeSpec& spec) {
         rgb.insert(rgb.end(), obs.rgb.begin(), obs.rgb.end());
         rgb_h = obs.rgb_height, rgb_w = obs.rgb_width;
       }
-      rec->Step(env->world(), a);
+      robot::Action label;
+      rec->Step(env->world(), a, policy->Label(&label) ? &label : nullptr);
       env->CountStep();
       obs = env->Observe();
     } else {

@@ -59,6 +59,10 @@ class Policy {
   // A scripted policy that has played its whole script says so; the episode then ends (after the
   // spec's settle steps). Learned policies never finish on their own.
   virtual bool done() const { return false; }
+  // A policy that executes a perturbed action (corrective play, tasks/operator.h exec_noise_m)
+  // writes the action it meant for the last Act() into `out` and returns true; the recorder
+  // stores it as that step's label. By default the executed action is the label.
+  virtual bool Label(robot::Action* /*out*/) const { return false; }
 };
 
 // Makes one independent Policy per worker thread (policies keep per-episode memory).

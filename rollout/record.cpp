@@ -40,7 +40,7 @@ void EpisodeRecorder::Begin(const physics::World& world) {
   Keyframe(world);
 }
 
-void EpisodeRecorder::Step(physics::World* world, const robot::Action& action) {
+void EpisodeRecorder::Step(physics::World* world, const robot::Action& action, const robot::Action* label) {
   if (!begun_) Fail("EpisodeRecorder", "Step() before Begin()");
   const physics::State before = world->GetState();
   const robot::Observation obs = c_.Observe(before);
@@ -49,6 +49,10 @@ void EpisodeRecorder::Step(physics::World* world, const robot::Action& action) {
   const auto lit = c_.Lights(before);
   e_.lights.insert(e_.lights.end(), lit.begin(), lit.end());
   Append(&e_.actions, action);
+  if (label || !e_.labels.empty()) {
+    if (e_.labels.empty()) e_.labels.assign(e_.actions.begin(), e_.actions.end() - robot::kActionDim);
+    Append(&e_.labels, label ? *label : action);
+  }
   last_ = world->GetState();
   Append(&e_.next_obs_state, c_.Observe(last_));
   e_.rewards.push_back(0.0);

@@ -30,7 +30,9 @@ class EpisodeRecorder {
   // Starts an episode at the world's current state (stores keyframe 0). Discards anything recorded.
   void Begin(const physics::World& world);
   // Records obs and lights before, the action, Controller::Step, the obs after; keyframes on schedule.
-  void Step(physics::World* world, const robot::Action& action);
+  // `label` (corrective play): the action the policy meant, stored as the step's label; once one
+  // step has a label every step has one (the executed action where none is given).
+  void Step(physics::World* world, const robot::Action& action, const robot::Action* label = nullptr);
   // The recorded episode: dones = 1 at the last step, rewards = 1 there if `success`, else 0.
   // Adds the final state as a keyframe if it is not one already. Throws pg::Error if no step was
   // recorded. The recorder is then empty until the next Begin().

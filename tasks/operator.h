@@ -34,6 +34,15 @@ struct OperatorOptions {
   double home_probability = 0.0;      // after a behaviour, return near the arm's rest pose (where the experts start)
   double segment_scale_min = 0.8, segment_scale_max = 1.3;  // every segment's duration scaled by U(min, max)
   double retry_boost = 6.0;           // weight multiplier of a behaviour that just failed
+  // Corrective play (DART, Laskey et al. 2017): > 0 executes the operator's target plus an
+  // Ornstein-Uhlenbeck perturbation of this stationary standard deviation (m on the position,
+  // rad on the orientation; the fingers are never perturbed), correlated over exec_noise_steps
+  // control steps. The dataset's `actions` are what was executed (so the episode replays), its
+  // `labels` the operator's unperturbed targets: the arm visits states off the operator's path,
+  // labelled with the target that leads back to it. 0 (default): no perturbation, no labels.
+  double exec_noise_m = 0.0;
+  double exec_noise_rad = 0.0;
+  double exec_noise_steps = 10.0;
   int lead_steps = robot::kDefaultLeadSteps;  // the commanded target runs this far ahead of the path
 };
 

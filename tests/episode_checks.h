@@ -20,6 +20,7 @@ inline void CheckSameEpisode(const dataset::Episode& a, const dataset::Episode& 
   CHECK(a.name == b.name);
   CHECK(a.num_samples == b.num_samples);
   CHECK(BitEqual(a.actions, b.actions));
+  CHECK(BitEqual(a.labels, b.labels));
   CHECK(BitEqual(a.obs_state, b.obs_state));
   CHECK(BitEqual(a.next_obs_state, b.next_obs_state));
   CHECK(BitEqual(a.lights, b.lights));

@@ -111,6 +111,21 @@ TEST_CASE("dataset write -> read round trip is bit-exact", "[dataset][dataset]")
   CHECK_THROWS_AS(reader.Read("demo_3"), Error);
 }
 
+TEST_CASE("labels (corrective play) round trip beside the actions; a file without them reads none", "[dataset][dataset]") {
+  test::TempDir dir;
+  const std::string path = (dir.path / "labels.h5").string();
+  dataset::Episode a = test::SyntheticEpisode("demo_0", 12, 4, 5);
+  dataset::Episode b = test::SyntheticEpisode("demo_1", 7, 5, 5);
+  a.labels = a.actions;
+  for (size_t i = 0; i < a.labels.size(); ++i) a.labels[i] += 0.001 * static_cast<double>(i % 7);
+  dataset::WriteDataset(path, test::SyntheticInfo(), {a, b}, {});
+  const dataset::Dataset d = dataset::ReadDataset(path);
+  REQUIRE(d.episodes.size() == 2);
+  CheckSame(a, d.episodes[0]);
+  CHECK(d.episodes[0].labels != d.episodes[0].actions);
+  CHECK(d.episodes[1].labels.empty());
+}
+
 TEST_CASE("expert tasks and empty masks round trip", "[dataset][dataset]") {
   test::TempDir dir;
   const std::string path = (dir.path / "expert.h5").string();
@@ -336,6 +351,18 @@ TEST_CASE("the writer refuses invalid episodes and leaves no file", "[dataset][d
     auto b = e;
     b.actions.pop_back();
     expect(b, "/data/demo_1/actions: expected 8 x 8 values (64), got 63");
+  }
+  {
+    auto b = e;
+    b.labels = b.actions;
+    b.labels.pop_back();
+    expect(b, "/data/demo_1/labels: expected 8 x 8 values (64), got 63");
+  }
+  {
+    auto b = e;
+    b.labels = b.actions;
+    b.labels[9] = NAN;
+    expect(b, "/data/demo_1/labels: row 1, column 1 is not finite");
   }
   {
     auto b = e;

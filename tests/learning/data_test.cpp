@@ -419,3 +419,36 @@ TEST_CASE("FlatStep: a flat step index over episodes laid end to end") {
   }
   CHECK_THROWS_WITH(FlatStep(eps, 7), Catch::Contains("beyond"));
 }
+
+TEST_CASE("Training data: corrective play's labels are the training targets where a file has them") {
+  test::TempDir dir;
+  const std::string plain = (dir.path / "plain.h5").string(), labelled = (dir.path / "labelled.h5").string();
+  std::vector<dataset::Episode> eps;
+  for (int i = 0; i < 3; ++i) eps.push_back(test::TinyEpisode("demo_" + std::to_string(i), 60, 11 + i, -1, 0));
+  dataset::WriteDataset(plain, test::TinyInfo("play"), eps, {});
+  // Labels: the actions moved by a few millimetres (inside the bounds), the fingers as they are.
+  for (auto& e : eps) {
+    e.labels = e.actions;
+    for (int64_t t = 0; t < e.num_samples; ++t) e.labels[t * kActionDim] -= 0.003;
+  }
+  dataset::WriteDataset(labelled, test::TinyInfo("play"), eps, {});
+  const TrainData a = LoadTrainData(plain, Method::kGcbc, ObsKind::kState);
+  const TrainData b = LoadTrainData(labelled, Method::kGcbc, ObsKind::kState);
+  CHECK(a.labelled == 0);
+  CHECK(b.labelled == 3);
+  REQUIRE(a.train.size() == b.train.size());
+  int moved = 0;
+  for (size_t i = 0; i < a.train.size(); ++i) {
+    CHECK(a.train[i].state == b.train[i].state);
+    for (int64_t t = 0; t < a.train[i].n; ++t) {
+      const float x = a.train[i].actions[t * kActionDim], y = b.train[i].actions[t * kActionDim];
+      const float lo = static_cast<float>(robot::Bounds().lo[0]), hi = static_cast<float>(robot::Bounds().hi[0]);
+      if (x > lo + 0.01f && x < hi - 0.01f) {  // not clipped either way
+        CHECK(std::abs((x - y) - 0.003f) < 1e-5f);
+        ++moved;
+      }
+      for (int k = 1; k < kActionDim; ++k) CHECK(a.train[i].actions[t * kActionDim + k] == b.train[i].actions[t * kActionDim + k]);
+    }
+  }
+  CHECK(moved > 0);
+}
