@@ -96,6 +96,7 @@ void CommonFields(CommonConfig& c, std::vector<Field>& f) {
   D("state_noise", c.state_noise, 0.0, 10.0);
   D("object_noise", c.object_noise, 0.0, 10.0);
   D("noise_prob", c.noise_prob, 0.0, 1.0);
+  D("noise_along", c.noise_along, 0.0, 1.0);
   D("block_pos_noise", c.block_pos_noise, -1.0, 10.0);
   I("data_range", c.data_range, 0, 1);
   I("label_lead", c.label_lead, 0, 300);

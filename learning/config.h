@@ -123,6 +123,14 @@ struct CommonConfig {
   // 2 cm on the gripper's position) even in closed loop, where it is exact. Measured no better
   // (GCBC, 0.5: docs/learning.md, seventh session).
   double noise_prob = 1.0;
+  // The share of the gripper position's input noise kept along its direction of motion (the
+  // recorded s_{t+1} - s_t of the policy's step, where the gripper moves at least 0.5 mm per step;
+  // 1 = all of it, as before; 0 = the noise is perpendicular to the motion). The label of a noised
+  // state is the recorded target: noise across the path teaches the way back to it, noise along
+  // the path only hides how far along it the arm is, which spreads the label forwards and
+  // backwards by the noise (the sampled targets' scatter) while the motion per step is a few
+  // millimetres. The same draws for every value: only the noise's component along the motion is scaled.
+  double noise_along = 1.0;
   // Action labels: with label_lead = H > 0 the pose part (6) of the label of step t is the
   // end-effector pose observed at step t + H (the episode's last pose near its end), the fingers
   // as recorded. The recorded targets trail the pose by a fraction of a bin (the servo's lag); the

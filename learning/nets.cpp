@@ -354,6 +354,40 @@ torch::Tensor InputNoise(const NetSpec& spec, int64_t B, int64_t P, Rng& rng) {
   return torch::from_blob(v.data(), {B, P, F}).clone();
 }
 
+void ScaleNoiseAlongMotion(const NetSpec& spec, const std::vector<EpisodeData>& eps, const std::vector<Window>& w,
+                           const std::vector<std::vector<int>>& po, torch::Tensor* noise) {
+  const CommonConfig& c = spec.config.common();
+  if (c.noise_along >= 1.0 || !noise || !noise->defined()) return;
+  const int64_t B = noise->size(0), P = noise->size(1), F = noise->size(2);
+  float* v = noise->data_ptr<float>();
+  const auto& sd = spec.norm.std;
+  constexpr double kMinStep = 0.0005;  // m per control step: slower counts as at rest (noise kept)
+  for (int64_t i = 0; i < B; ++i) {
+    const EpisodeData& e = eps[static_cast<size_t>(w[static_cast<size_t>(i)].episode)];
+    for (int64_t j = 0; j < P; ++j) {
+      const int64_t t = w[static_cast<size_t>(i)].start + po[static_cast<size_t>(i)][static_cast<size_t>(j)];
+      const int64_t t0 = t + 1 < e.n ? t : t - 1;
+      if (t0 < 0) continue;
+      const float* a = e.state.data() + t0 * kStateDim;
+      const float* b = a + kStateDim;
+      double d[3], len2 = 0;
+      for (int k = 0; k < 3; ++k) d[k] = double(b[k]) - double(a[k]), len2 += d[k] * d[k];
+      if (len2 < kMinStep * kMinStep) continue;
+      const double len = std::sqrt(len2);
+      float* n = v + (i * P + j) * F;
+      double m[3], along = 0;
+      for (int k = 0; k < 3; ++k) m[k] = double(n[k]) * sd[k], along += m[k] * d[k] / len;
+      for (int k = 0; k < 3; ++k) {
+        const double scaled = m[k] - (1.0 - c.noise_along) * along * d[k] / len;
+        n[k] = static_cast<float>(scaled / sd[k]);
+        if (c.rot_features == 3)  // block - gripper, in metres, stays consistent with the two
+          n[kFeatRelative + k] = static_cast<float>((double(n[kFeatBlockPos + k]) * sd[kFeatBlockPos + k] - scaled) /
+                                                    sd[kFeatRelative + k]);
+      }
+    }
+  }
+}
+
 std::vector<int> RecogOffsets(const NetSpec& spec, int kappa) {
   std::vector<int> ro;
   if (spec.method() != Method::kLmp) return ro;

@@ -118,6 +118,11 @@ std::vector<int> RecogOffsets(const NetSpec& spec, int kappa);
 // Seeded input noise for a batch (CommonConfig::state_noise): [B, P, F], zero on buttons and lamps;
 // undefined when state_noise = 0 or for pixel models.
 torch::Tensor InputNoise(const NetSpec& spec, int64_t B, int64_t P, Rng& rng);
+// noise_along < 1: scales the component of the gripper position's noise (features 0-2, in metres)
+// along the recorded motion of each policy step (window w[i], step w[i].start + po[i][j]) in place;
+// the relative features of rot_features 3 follow. Draws nothing. A no-op at 1 or without noise.
+void ScaleNoiseAlongMotion(const NetSpec& spec, const std::vector<EpisodeData>& eps, const std::vector<Window>& w,
+                           const std::vector<std::vector<int>>& po, torch::Tensor* noise);
 
 // A batch from episodes (images copied when the episodes have them): window i trains the policy on
 // steps windows[i].start + policy_offsets[i][j], and plan recognition reads the steps at

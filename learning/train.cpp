@@ -117,7 +117,8 @@ Drawn Draw(const std::vector<EpisodeData>& eps, const WindowSampler& ws, Rng& rn
   Drawn d;
   // The noise is drawn before the batch is made (MakeBatch draws nothing: the stream is that of
   // before), so that relative_observed can take the labels from the noised pose.
-  const torch::Tensor noise = InputNoise(spec, c.batch, static_cast<int64_t>(po.front().size()), rng);
+  torch::Tensor noise = InputNoise(spec, c.batch, static_cast<int64_t>(po.front().size()), rng);
+  ScaleNoiseAlongMotion(spec, eps, w, po, &noise);
   d.batch = MakeBatch(eps, w, po, ro, spec.method() == Method::kMtbc, spec, swap ? &swaps : nullptr, &noise);
   d.batch.noise = noise;
   if (spec.method() == Method::kLmp) d.eps = Noise(rng, c.batch, spec.config.lmp.z_dim);

@@ -21,6 +21,8 @@ py::dict EpisodeDict(dataset::Episode&& e) {
   d["task"] = e.task.empty() ? py::object(py::none()) : py::object(py::str(e.task));
   d["seed"] = e.seed;
   d["actions"] = Owned(std::move(e.actions), {n, dataset::kActionCols});
+  // Corrective play only: the operator's unperturbed targets (the learner's labels).
+  if (!e.labels.empty()) d["labels"] = Owned(std::move(e.labels), {n, dataset::kActionCols});
   d["obs"] = Owned(std::move(e.obs_state), {n, dataset::kObsCols});
   d["next_obs"] = Owned(std::move(e.next_obs_state), {n, dataset::kObsCols});
   d["lights"] = Owned(std::move(e.lights), {n, dataset::kLightCols});

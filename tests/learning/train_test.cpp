@@ -915,3 +915,70 @@ TEST_CASE("noise_prob: a share of the samples gets the input noise, the rest sta
   CHECK(half < 250);
   CHECK(rows(0.0) == 400);
 }
+
+TEST_CASE("noise_along: the gripper position's noise along its recorded motion is scaled, across it and elsewhere kept") {
+  NetSpec spec;
+  spec.config = DefaultConfig(Method::kGcbc);
+  spec.obs = ObsKind::kState;
+  const int F = FeatureDim(spec.config.common());
+  spec.norm.mean.assign(F, 0.0f);
+  spec.norm.std.resize(F);
+  for (int k = 0; k < F; ++k) spec.norm.std[k] = 0.1f + 0.02f * k;  // distinct per feature
+  // One episode: the gripper moves 4 mm per step along (3, 4, 0) / 5 for 10 steps, then rests.
+  EpisodeData e;
+  e.n = 20;
+  e.state.assign(static_cast<size_t>(e.n) * kStateDim, 0.0f);
+  for (int64_t t = 0; t < e.n; ++t) {
+    const double s = 0.004 * static_cast<double>(std::min<int64_t>(t, 10));
+    e.state[t * kStateDim + 0] = static_cast<float>(0.1 + 0.6 * s);
+    e.state[t * kStateDim + 1] = static_cast<float>(-0.1 + 0.8 * s);
+    e.state[t * kStateDim + 2] = 0.7f;
+  }
+  const std::vector<EpisodeData> eps{e};
+  const int B = 6;
+  std::vector<Window> w(B, Window{0, 0, 20});
+  std::vector<std::vector<int>> po = {{0, 3}, {5, 9}, {12, 15}, {18, 19}, {1, 11}, {2, 7}};
+  auto draw = [&](double along, uint64_t* next) {
+    spec.config.common().noise_along = along;
+    Rng rng(4);
+    torch::Tensor n = InputNoise(spec, B, 2, rng);
+    ScaleNoiseAlongMotion(spec, eps, w, po, &n);
+    *next = rng.NextU64();
+    return n;
+  };
+  uint64_t n1 = 0, n0 = 0, nh = 0;
+  const torch::Tensor full = draw(1.0, &n1), none = draw(0.0, &n0), half = draw(0.5, &nh);
+  CHECK(n1 == n0);  // draws nothing: the same stream
+  CHECK(n1 == nh);
+  const auto a = full.accessor<float, 3>(), z = none.accessor<float, 3>(), h = half.accessor<float, 3>();
+  const auto& sd = spec.norm.std;
+  const double dir[3] = {0.6, 0.8, 0.0};
+  int moving = 0, resting = 0;
+  for (int i = 0; i < B; ++i)
+    for (int j = 0; j < 2; ++j) {
+      const int t = po[i][j];
+      for (int k = 3; k < F; ++k) CHECK(z[i][j][k] == a[i][j][k]);  // only the position changes
+      double along_full = 0, along_none = 0, along_half = 0, across_full[3], across_none[3];
+      for (int k = 0; k < 3; ++k) {
+        along_full += double(a[i][j][k]) * sd[k] * dir[k];
+        along_none += double(z[i][j][k]) * sd[k] * dir[k];
+        along_half += double(h[i][j][k]) * sd[k] * dir[k];
+      }
+      for (int k = 0; k < 3; ++k) {
+        across_full[k] = double(a[i][j][k]) * sd[k] - along_full * dir[k];
+        across_none[k] = double(z[i][j][k]) * sd[k] - along_none * dir[k];
+      }
+      if (t < 10) {  // moving (step t to t + 1 is 4 mm)
+        ++moving;
+        CHECK(std::abs(along_full) > 1e-4);
+        CHECK(along_none == Approx(0.0).margin(1e-6));
+        CHECK(along_half == Approx(0.5 * along_full).margin(1e-6));
+        for (int k = 0; k < 3; ++k) CHECK(across_none[k] == Approx(across_full[k]).margin(1e-6));
+      } else {  // at rest (the last step looks back one): untouched
+        ++resting;
+        for (int k = 0; k < 3; ++k) CHECK(z[i][j][k] == a[i][j][k]);
+      }
+    }
+  CHECK(moving >= 4);
+  CHECK(resting >= 4);
+}
