@@ -101,6 +101,7 @@ void CommonFields(CommonConfig& c, std::vector<Field>& f) {
   I("data_range", c.data_range, 0, 1);
   I("label_lead", c.label_lead, 0, 300);
   D("label_gain", c.label_gain, 0.01, 100.0);
+  D("gain_near_m", c.gain_near_m, 0.0, 2.0);
   I("image_embed", c.image_embed, 1, 4096);
   I("goal_proprio", c.goal_proprio, 0, 1);
   I("goal_delta", c.goal_delta, 0, 1);

@@ -144,6 +144,12 @@ struct CommonConfig {
   // policy's scatter about it is divided by K when executed, without a lead's corner cutting.
   // 1 = the labels as recorded (or led).
   double label_gain = 1.0;
+  // > 0: label_gain applies only near the block — in full with the gripper within this distance
+  // of it (metres, the recorded state), not at all beyond twice the distance, linearly between —
+  // and the policy executes the drawn pose offset at 1 / that gain from the observed distance
+  // (target_gain and target_gain_rot are then not used). The idea: magnified labels make the
+  // grasps decisive and cost the paths away from the block (docs/learning.md). 0 = everywhere.
+  double gain_near_m = 0.0;
   // Bins: with data_range = 1 the absolute action dimensions are binned over the range the
   // training actions use (plus a 10% margin, inside robot::Bounds()), not the whole workspace.
   int data_range = 1;

@@ -345,10 +345,17 @@ void RelabelLead(std::vector<EpisodeData>* eps, int lead) {
 
 double WrapAngle(double x) { return x - 2.0 * M_PI * std::floor((x + M_PI) / (2.0 * M_PI)); }
 
-void RelabelGain(std::vector<EpisodeData>* eps, double gain) {
-  if (gain == 1.0) return;
+double GainAt(double gain, double near_m, double d) {
+  if (near_m <= 0) return gain;
+  return 1.0 + (gain - 1.0) * std::clamp((2.0 * near_m - d) / near_m, 0.0, 1.0);
+}
+
+void RelabelGain(std::vector<EpisodeData>* eps, double gain_all, double near_m) {
+  if (gain_all == 1.0) return;
   for (auto& e : *eps)
-    for (int64_t t = 0; t < e.n; ++t)
+    for (int64_t t = 0; t < e.n; ++t) {
+      const double gain = GainAt(gain_all, near_m, BlockDistance(e.state.data() + t * kStateDim));
+      if (gain == 1.0) continue;
       for (int k = 0; k < 6; ++k) {
         float& a = e.actions[t * kActionDim + k];
         const double s = e.state[t * kStateDim + k];
@@ -356,6 +363,7 @@ void RelabelGain(std::vector<EpisodeData>* eps, double gain) {
         if (k == 5) v = WrapAngle(v);
         a = static_cast<float>(v);
       }
+    }
 }
 
 ActionRange ComputeActionRange(const std::vector<EpisodeData>& eps, const CommonConfig& c) {

@@ -3,6 +3,7 @@
 // seeded windows that never cross an episode boundary.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -101,7 +102,15 @@ double WrapAngle(double x);
 // Magnifies the pose part of every action's offset from the step's pose by `gain` (see
 // CommonConfig::label_gain): position a = s + gain (a - s), orientation likewise on the wrapped
 // difference (yaw wrapped again). gain = 1 leaves the episodes as they are.
-void RelabelGain(std::vector<EpisodeData>* eps, double gain);
+void RelabelGain(std::vector<EpisodeData>* eps, double gain, double near_m = 0.0);
+// The label gain of a step whose gripper is `d` metres from the block: `gain` when near_m <= 0;
+// else `gain` within near_m, 1 beyond 2 near_m, linear in between (CommonConfig::gain_near_m).
+double GainAt(double gain, double near_m, double d);
+// The gripper's distance from the block in a 22-d learner state (or the 19-d observation).
+inline double BlockDistance(const float* s) {
+  const double dx = double(s[0]) - s[8], dy = double(s[1]) - s[9], dz = double(s[2]) - s[10];
+  return std::sqrt(dx * dx + dy * dy + dz * dz);
+}
 
 // The range the MODL bins cover per action dimension: robot::Bounds(), or with c.data_range the
 // training actions' range widened by 10% of its span on each side (at least 1 cm / 0.05 rad /

@@ -188,11 +188,19 @@ class NetPolicy : public rollout::Policy {
     ++t_;
     // The pose target's offset from the observed pose times the gains (position, orientation
     // wrapped), kept inside robot::Bounds().
-    const double gain = opt_.target_gain >= 0 ? opt_.target_gain : c.target_gain;
-    if (gain != 1.0 || c.target_gain_rot != 1.0) {
+    // gain_near_m > 0: the labels were magnified near the block only; execute at 1 / that gain.
+    double near_gain = 1.0;
+    if (c.gain_near_m > 0) {
+      float sf[kStateDim];
+      for (int k = 0; k < kStateDim; ++k) sf[k] = static_cast<float>(sv[k]);
+      near_gain = 1.0 / GainAt(c.label_gain, c.gain_near_m, BlockDistance(sf));
+    }
+    const double gain = opt_.target_gain >= 0 ? opt_.target_gain : c.gain_near_m > 0 ? near_gain : c.target_gain;
+    const double gain_rot = c.gain_near_m > 0 ? near_gain : c.target_gain_rot;
+    if (gain != 1.0 || gain_rot != 1.0) {
       const robot::ActionBounds& b = robot::Bounds();
       for (int k = 0; k < 6; ++k) {
-        const double g = k < 3 ? gain : c.target_gain_rot;
+        const double g = k < 3 ? gain : gain_rot;
         if (g == 1.0) continue;
         a[k] = k < 3 ? sv[k] + g * (a[k] - sv[k]) : sv[k] + g * WrapAngle(a[k] - sv[k]);
         if (k == 5) a[k] = WrapAngle(a[k]);

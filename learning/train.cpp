@@ -476,7 +476,7 @@ void Train(const TrainOptions& in) {
   // The labels as the config asks (label_lead, then label_gain), once, before any per-task split.
   auto relabel = [&](std::vector<EpisodeData>* eps) {
     RelabelLead(eps, r.config.common().label_lead);
-    RelabelGain(eps, r.config.common().label_gain);
+    RelabelGain(eps, r.config.common().label_gain, r.config.common().gain_near_m);
   };
   relabel(&td.train);
   if (r.config.common().glue_episodes && UsesPlay(o.method) && td.train.size() > 1) {

@@ -1,6 +1,7 @@
 // Windows, configs, task names and dataset checks of the learner (no torch needed).
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -451,4 +452,44 @@ TEST_CASE("Training data: corrective play's labels are the training targets wher
     }
   }
   CHECK(moved > 0);
+}
+
+TEST_CASE("Label gain near the block (gain_near_m): full within the distance, none beyond twice it, linear between") {
+  CHECK(GainAt(3.0, 0.0, 5.0) == 3.0);  // off: everywhere
+  CHECK(GainAt(3.0, 0.07, 0.0) == 3.0);
+  CHECK(GainAt(3.0, 0.07, 0.07) == 3.0);
+  CHECK(GainAt(3.0, 0.07, 0.105) == Approx(2.0));
+  CHECK(GainAt(3.0, 0.07, 0.14) == Approx(1.0));
+  CHECK(GainAt(3.0, 0.07, 0.5) == 1.0);
+  test::TempDir dir;
+  const std::string play = (dir.path / "play.h5").string();
+  test::WriteTinyPlay(play, 2, 60);
+  const TrainData p = LoadTrainData(play, Method::kGcbc, ObsKind::kState);
+  std::vector<EpisodeData> orig = p.train;
+  // The block placed per step: at the gripper, at 0.15 m (between r and 2 r) or 1 m away.
+  const double r = 0.1;
+  std::vector<double> dist;
+  for (int64_t t = 0; t < orig[0].n; ++t) {
+    float* s = orig[0].state.data() + t * kStateDim;
+    const double off = t % 3 == 0 ? 0.0 : t % 3 == 1 ? 0.15 : 1.0;
+    s[8] = s[0] + static_cast<float>(off), s[9] = s[1], s[10] = s[2];
+    dist.push_back(BlockDistance(s));
+  }
+  std::vector<EpisodeData> eps = orig;
+  RelabelGain(&eps, 4.0, r);
+  int near = 0, far = 0;
+  for (int64_t t = 0; t < eps[0].n; ++t) {
+    const double g = GainAt(4.0, r, dist[static_cast<size_t>(t)]);
+    if (g == 4.0) ++near;
+    if (g == 1.0) ++far;
+    for (int k = 0; k < 3; ++k) {
+      const double s = eps[0].state[t * kStateDim + k];
+      const double want = double(orig[0].actions[t * kActionDim + k]) - s;
+      CHECK(double(eps[0].actions[t * kActionDim + k]) - s == Approx(g * want).margin(1e-5));
+      if (g == 1.0) CHECK(eps[0].actions[t * kActionDim + k] == orig[0].actions[t * kActionDim + k]);
+    }
+  }
+  CHECK(near > 0);
+  CHECK(far > 0);
+  CHECK(near + far < eps[0].n);  // and some in between
 }

@@ -982,3 +982,32 @@ TEST_CASE("noise_along: the gripper position's noise along its recorded motion i
   CHECK(moving >= 4);
   CHECK(resting >= 4);
 }
+
+TEST_CASE("gain_near_m: a model whose labels were magnified near the block executes its pose offsets at 1 / the gain of the observed distance") {
+  Data& d = Shared();
+  const Run near = TrainTiny(d.dir.path, "gain_near", Method::kGcbc, d.play, 20, 1, ObsKind::kState, {},
+                             "\"max_target_m\": 0.0, \"label_gain\": 4.0, \"gain_near_m\": 0.1");
+  auto run = [&](const PolicyOptions& o) {
+    auto p = LoadPolicies(near.dir, o)->Make();
+    p->Reset(TinyGoal(), 7);
+    std::vector<robot::Action> a;
+    for (int t = 0; t < 12; ++t) a.push_back(p->Act(TinyObs(t, 0.005 * t)));
+    return a;
+  };
+  PolicyOptions def, raw_pos;
+  raw_pos.target_gain = 1.0;  // pg-eval's override: the position as drawn
+  const auto g = run(def), raw = run(raw_pos);
+  const robot::ActionBounds& b = robot::Bounds();
+  int partial = 0;
+  for (size_t t = 0; t < g.size(); ++t) {
+    const auto o = TinyObs(static_cast<int64_t>(t), 0.005 * t).state;
+    // The gripper is 0.18-0.2 m from the block (at 0, 0, 0.75): between 1 and 2 x 0.1 m.
+    const double dist = std::sqrt(o[0] * o[0] + 0.1 * 0.1 + 0.15 * 0.15);
+    const double gain = GainAt(4.0, 0.1, dist);
+    if (gain > 1.0 && gain < 4.0) ++partial;
+    for (int k = 0; k < 3; ++k)
+      CHECK(g[t][k] == Approx(std::clamp(o[k] + (raw[t][k] - o[k]) / gain, b.lo[k], b.hi[k])).margin(1e-6));
+    for (int k = 3; k < kActionDim; ++k) CHECK(g[t][k] == raw[t][k]);  // the override is the position's only
+  }
+  CHECK(partial == static_cast<int>(g.size()));
+}
