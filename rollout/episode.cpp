@@ -38,14 +38,15 @@ EpisodeResult RunEpisode(Env* env, Policy* policy, const EpisodeSpec& spec) {
   // One observation per step: what the policy acts on, what the recorder's images are, and what
   // the checker sees (the camera renders once per step, never for a discarded observation).
   Observation obs = env->Observe();
-  auto step = [&](const robot::Action& a) {
+  // `acted`: the action is the policy's (not a settle step's hold), so its label is asked for.
+  auto step = [&](const robot::Action& a, bool acted) {
     if (rec) {
       if (!obs.rgb.empty()) {
         rgb.insert(rgb.end(), obs.rgb.begin(), obs.rgb.end());
         rgb_h = obs.rgb_height, rgb_w = obs.rgb_width;
       }
       robot::Action label;
-      rec->Step(env->world(), a, policy->Label(&label) ? &label : nullptr);
+      rec->Step(env->world(), a, acted && policy->Label(&label) ? &label : nullptr);
       env->CountStep();
       obs = env->Observe();
     } else {
@@ -60,13 +61,13 @@ EpisodeResult RunEpisode(Env* env, Policy* policy, const EpisodeSpec& spec) {
   };
   try {
     for (int64_t t = 0; t < spec.horizon && !policy->done(); ++t) {
-      step(policy->Act(obs));
+      step(policy->Act(obs), true);
       if (spec.stop_on_success && r.first_success >= 0) break;
       if (spec.terminate && spec.terminate(*env, r.steps)) break;
     }
     if (spec.settle_steps > 0) {
       const robot::Action hold = env->controller().HoldAction(env->state());
-      for (int i = 0; i < spec.settle_steps; ++i) step(hold);
+      for (int i = 0; i < spec.settle_steps; ++i) step(hold, false);
     }
   } catch (const Error& e) {
     Fail(where, e.what());

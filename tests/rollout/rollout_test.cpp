@@ -238,3 +238,47 @@ TEST_CASE("perturbation: exact commanded distance from demo starts, never into t
   CHECK_THROWS_AS(rollout::PerturbEndEffector(&env, -0.1, rng), Error);
   CHECK_THROWS_AS(rollout::PerturbEndEffector(&env, std::nan(""), rng), Error);
 }
+
+namespace {
+// Executes the start's hold action and says it meant one 1 cm further along x.
+class LabelledPolicy : public rollout::Policy {
+ public:
+  explicit LabelledPolicy(const robot::Action& a) : a_(a) {}
+  void Reset(const rollout::Goal&, uint64_t) override {}
+  robot::Action Act(const rollout::Observation&) override { return a_; }
+  std::string name() const override { return "labelled"; }
+  bool Label(robot::Action* out) const override {
+    *out = a_;
+    (*out)[0] += 0.01;
+    return true;
+  }
+
+ private:
+  robot::Action a_;
+};
+}  // namespace
+
+TEST_CASE("the recorder stores a policy's labels for its own steps and the executed hold for settle steps", "[rollout][record]") {
+  rollout::Env env(test::ShippedModel());
+  Rng rng(2);
+  EpisodeSpec spec;
+  spec.start = Ctrl().InitialState(0.02, rng);
+  spec.horizon = 8;
+  spec.settle_steps = 3;
+  spec.record = true;
+  const robot::Action hold = Ctrl().HoldAction(spec.start);
+  LabelledPolicy p(hold);
+  const rollout::EpisodeResult r = rollout::RunEpisode(&env, &p, spec);
+  REQUIRE(r.episode.num_samples == 11);
+  REQUIRE(r.episode.labels.size() == r.episode.actions.size());
+  for (int64_t t = 0; t < 11; ++t) {
+    const double* a = &r.episode.actions[t * 8];
+    const double* l = &r.episode.labels[t * 8];
+    CHECK(l[0] == a[0] + (t < 8 ? 0.01 : 0.0));  // settle steps: the hold as executed
+    for (int k = 1; k < 8; ++k) CHECK(l[k] == a[k]);
+  }
+  // Without labels (the default), none are stored.
+  rollout::RandomPolicy q;
+  spec.settle_steps = 0;
+  CHECK(rollout::RunEpisode(&env, &q, spec).episode.labels.empty());
+}
