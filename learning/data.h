@@ -101,7 +101,8 @@ double WrapAngle(double x);
 
 // Magnifies the pose part of every action's offset from the step's pose by `gain` (see
 // CommonConfig::label_gain): position a = s + gain (a - s), orientation likewise on the wrapped
-// difference (yaw wrapped again). gain = 1 leaves the episodes as they are.
+// difference (yaw wrapped again); with near_m > 0 by GainAt(gain, near_m, the step's gripper-block
+// distance) instead (CommonConfig::gain_near_m). gain = 1 leaves the episodes as they are.
 void RelabelGain(std::vector<EpisodeData>* eps, double gain, double near_m = 0.0);
 // The label gain of a step whose gripper is `d` metres from the block: `gain` when near_m <= 0;
 // else `gain` within near_m, 1 beyond 2 near_m, linear in between (CommonConfig::gain_near_m).
