@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -140,8 +141,10 @@ std::vector<int64_t> Lengths(const std::vector<EpisodeData>& eps) {
 // --- checkpoints: "PGCKPT1 <16 hex hash of the payload>\n" + pickled dict ---------------------
 const char kMagic[] = "PGCKPT1 ";
 
+// `partial`: the sums of loss, NLL and KL and their count since the last metrics row, so that a
+// resumed run writes the same row for a log window a checkpoint falls inside.
 void WriteCheckpoint(const std::string& path, Net& net, const Adam& opt, int64_t step, const Rng& rng,
-                     double seconds, const std::string& metrics) {
+                     double seconds, const std::string& metrics, const std::array<double, 4>& partial) {
   std::vector<std::pair<std::string, torch::Tensor>> t;
   for (auto& [k, v] : net->NamedTensors()) t.emplace_back("net/" + k, v);
   for (size_t i = 0; i < opt.names.size(); ++i) {
@@ -155,6 +158,7 @@ void WriteCheckpoint(const std::string& path, Net& net, const Adam& opt, int64_t
   t.emplace_back("meta/adam_t", torch::tensor({opt.t}, torch::kInt64));
   t.emplace_back("meta/rng", torch::from_blob(w, {4}, torch::kInt64).clone());
   t.emplace_back("meta/seconds", torch::tensor({seconds}, torch::kFloat64));
+  t.emplace_back("meta/partial", torch::tensor({partial[0], partial[1], partial[2], partial[3]}, torch::kFloat64));
   t.emplace_back("meta/metrics",
                  torch::from_blob(const_cast<char*>(metrics.data()), {static_cast<int64_t>(metrics.size())}, torch::kUInt8).clone());
   const std::vector<char> bytes = PickleTensors(t);
@@ -166,7 +170,7 @@ void WriteCheckpoint(const std::string& path, Net& net, const Adam& opt, int64_t
 }
 
 void ReadCheckpoint(const std::string& path, Net& net, Adam& opt, int64_t* step, Rng* rng, double* seconds,
-                    std::string* metrics) {
+                    std::string* metrics, std::array<double, 4>* partial) {
   const std::vector<char> all = ReadBytes(path);
   const size_t head = sizeof(kMagic) - 1 + 16 + 1;
   if (all.size() < head || std::memcmp(all.data(), kMagic, sizeof(kMagic) - 1) != 0)
@@ -200,6 +204,15 @@ void ReadCheckpoint(const std::string& path, Net& net, Adam& opt, int64_t* step,
   if (r.numel() != 4) Fail(path, "meta/rng: expected 4 words");
   std::memcpy(rng->words().data(), r.data_ptr<int64_t>(), 4 * sizeof(int64_t));
   *seconds = m["meta/seconds"].item<double>();
+  // Checkpoints written before 2026-12-24 have no partial sums: the row then averages the steps
+  // after the resume only, as it did.
+  partial->fill(0.0);
+  if (m.count("meta/partial")) {
+    const torch::Tensor p = m["meta/partial"].to(torch::kFloat64).contiguous();
+    if (p.numel() != 4) Fail(path, "meta/partial: expected 4 values");
+    std::memcpy(partial->data(), p.data_ptr<double>(), 4 * sizeof(double));
+    if (!(std::isfinite((*partial)[0]) && (*partial)[3] >= 0)) Fail(path, "meta/partial: not finite or a negative count");
+  }
   const torch::Tensor mt = m["meta/metrics"].contiguous();
   metrics->assign(reinterpret_cast<const char*>(mt.data_ptr<uint8_t>()), static_cast<size_t>(mt.numel()));
 }
@@ -289,7 +302,8 @@ void TrainOne(const Job& job, const AnyConfig& config, ObsKind obs, const TrainD
   std::string metrics = "step,loss,nll,kl,val_loss,lr,seconds,val_success\n";
   int64_t step = 0;
   double seconds0 = 0;
-  if (fs::exists(ckpt)) ReadCheckpoint(ckpt, net, opt, &step, &rng, &seconds0, &metrics);
+  std::array<double, 4> partial{};  // sums of loss, NLL, KL and their count since the last row
+  if (fs::exists(ckpt)) ReadCheckpoint(ckpt, net, opt, &step, &rng, &seconds0, &metrics, &partial);
   const auto t0 = std::chrono::steady_clock::now();
   auto seconds = [&] { return seconds0 + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
 
@@ -320,8 +334,8 @@ void TrainOne(const Job& job, const AnyConfig& config, ObsKind obs, const TrainD
   Progress prog(job.label, steps, "steps", step, quiet);
   double loss_avg = NAN, nll_avg = 0, kl_avg = 0;
   double last_val = NAN;
-  int n_avg = 0;
-  double sum_loss = 0, sum_nll = 0, sum_kl = 0;
+  int n_avg = static_cast<int>(partial[3]);
+  double sum_loss = partial[0], sum_nll = partial[1], sum_kl = partial[2];
   net->train();
   const bool stopping = validating && opts.validate_stop > 0;
   while (step < steps && !(stopping && best >= opts.validate_stop)) {
@@ -361,12 +375,12 @@ void TrainOne(const Job& job, const AnyConfig& config, ObsKind obs, const TrainD
       prog.Update(step, detail, step == steps);
     }
     if (checkpoint_every > 0 && step % checkpoint_every == 0 && step < steps) {
-      WriteCheckpoint(ckpt, net, opt, step, rng, seconds(), metrics);
+      WriteCheckpoint(ckpt, net, opt, step, rng, seconds(), metrics, {sum_loss, sum_nll, sum_kl, double(n_avg)});
       WriteFileAtomic(job.dir + "/metrics.csv", metrics);
     }
   }
   prog.Finish();
-  WriteCheckpoint(ckpt, net, opt, step, rng, seconds(), metrics);
+  WriteCheckpoint(ckpt, net, opt, step, rng, seconds(), metrics, {sum_loss, sum_nll, sum_kl, double(n_avg)});
   WriteFileAtomic(job.dir + "/metrics.csv", metrics);
   DrawCurve(ReadMetricsCsv(metrics), job.label + " (" + std::to_string(steps) + " steps)", job.dir + "/curve.png");
   opt.SwapEma();  // the saved weights are the EMA's (the checkpoint above keeps both)

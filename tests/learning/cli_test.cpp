@@ -9,6 +9,7 @@
 #include <chrono>
 #include <filesystem>
 #include <thread>
+#include <vector>
 
 #include "dataset/h5_edit.h"
 #include "test_util.h"
@@ -145,18 +146,19 @@ TEST_CASE("pg-train: resume after SIGKILL continues to the same weights as an un
     execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
-  // Kill it soon after its second checkpoint (mid-run).
+  // Kill it as soon as its third checkpoint (step 75) is seen: mid-run, and inside a log window
+  // (rows every 10 steps), so the resumed run must also restore the window's partial sums for its
+  // step-80 row to be the uninterrupted run's.
   const auto t0 = std::chrono::steady_clock::now();
-  std::string first;
+  std::vector<std::string> seen;
   while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120)) {
     if (fs::exists(b + "/checkpoint.pt")) {
-      const std::string c = test::ReadBytes(b + "/checkpoint.pt");
-      if (first.empty()) first = c;
-      else if (c != first) break;
+      std::string c = test::ReadBytes(b + "/checkpoint.pt");
+      if (seen.empty() || c != seen.back()) seen.push_back(std::move(c));
+      if (seen.size() >= 3) break;
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(30));
   kill(pid, SIGKILL);
   int status = 0;
   waitpid(pid, &status, 0);
