@@ -48,12 +48,12 @@ EpisodeData Convert(const dataset::Episode& e, const std::string& where, bool rg
   d.state.resize(static_cast<size_t>(d.n) * kStateDim);
   d.actions.resize(static_cast<size_t>(d.n) * kActionDim);
   const auto& b = robot::Bounds();
+  // Corrective play stores what the operator meant beside what was executed: the label.
+  const std::vector<double>& src = e.labels.empty() ? e.actions : e.labels;
   for (int64_t t = 0; t < d.n; ++t) {
     const auto s = rollout::StateVector(&e.obs_state[t * robot::kObsDim], &e.lights[t * robot::kLampCount]);
     for (int k = 0; k < kStateDim; ++k) d.state[t * kStateDim + k] = static_cast<float>(s[k]);
     for (int k = 0; k < kActionDim; ++k) {
-      // Corrective play stores what the operator meant beside what was executed: the label.
-      const std::vector<double>& src = e.labels.empty() ? e.actions : e.labels;
       const double a = std::clamp(src[t * kActionDim + k], b.lo[k], b.hi[k]);
       d.actions[t * kActionDim + k] = static_cast<float>(a);
     }

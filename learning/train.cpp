@@ -211,7 +211,9 @@ void ReadCheckpoint(const std::string& path, Net& net, Adam& opt, int64_t* step,
     const torch::Tensor p = m["meta/partial"].to(torch::kFloat64).contiguous();
     if (p.numel() != 4) Fail(path, "meta/partial: expected 4 values");
     std::memcpy(partial->data(), p.data_ptr<double>(), 4 * sizeof(double));
-    if (!(std::isfinite((*partial)[0]) && (*partial)[3] >= 0)) Fail(path, "meta/partial: not finite or a negative count");
+    for (double x : *partial)
+      if (!std::isfinite(x)) Fail(path, "meta/partial: a value is not finite");
+    if ((*partial)[3] < 0 || (*partial)[3] != std::floor((*partial)[3])) Fail(path, "meta/partial: the count is not a whole number >= 0");
   }
   const torch::Tensor mt = m["meta/metrics"].contiguous();
   metrics->assign(reinterpret_cast<const char*>(mt.data_ptr<uint8_t>()), static_cast<size_t>(mt.numel()));

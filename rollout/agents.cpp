@@ -65,7 +65,7 @@ void PlayPolicy::Reset(const Goal&, uint64_t seed) {
 robot::Action PlayPolicy::Act(const Observation&) {
   if (!gen_) Fail("play", "Act() before Reset()");
   label_ = gen_->Next(env().state(), rng_);
-  if (!(o_.exec_noise_m > 0 || o_.exec_noise_rad > 0)) return label_;
+  if (!perturbed()) return label_;
   // Ornstein-Uhlenbeck: stationary standard deviation sigma, correlation time exec_noise_steps.
   const double rho = std::exp(-1.0 / o_.exec_noise_steps);
   const double k = std::sqrt(1.0 - rho * rho);
@@ -80,7 +80,7 @@ robot::Action PlayPolicy::Act(const Observation&) {
 }
 
 bool PlayPolicy::Label(robot::Action* out) const {
-  if (!(o_.exec_noise_m > 0 || o_.exec_noise_rad > 0)) return false;
+  if (!perturbed()) return false;
   *out = label_;
   return true;
 }

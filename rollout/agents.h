@@ -68,6 +68,7 @@ class PlayPolicy : public ScriptedPolicy {
   int64_t retries() const { return retries_ + (gen_ ? gen_->retries() : 0); }
 
  private:
+  bool perturbed() const { return o_.exec_noise_m > 0 || o_.exec_noise_rad > 0; }  // corrective play
   const robot::Controller& c_;
   tasks::OperatorOptions o_;
   std::optional<tasks::PlayGenerator> gen_;
