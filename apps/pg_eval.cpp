@@ -108,6 +108,9 @@ int EvalMain(int argc, char** argv) {
                  "actions of each chunk before drawing the next (default: the model's chunk_exec)")->check(apps::Int(1, 64));
   app.add_option("--action-samples", o.action_samples, "Learned policies: execute the mean of this many independent "
                  "samples of the action distribution, per dimension (1 = one sample)")->capture_default_str()->check(apps::Int(1, 1000));
+  app.add_option("--noise-level", o.noise_level, "Learned policies trained with noise_cond 1: the input noise level the "
+                 "policy is told its state has (0 = clean, 1 = the training's full noise; default: the model's noise_level)")
+      ->check(apps::Num(0.0, 1.0));
   app.add_option("--target-gain", o.target_gain, "Learned policies: scale the drawn position target's offset from the "
                  "end effector by this (before --max-target; kept inside the action bounds; default: the model's target_gain, 1 "
                  "unless it was trained with leading or magnified labels)")->check(apps::Num(0.0, 10.0));
@@ -200,6 +203,7 @@ int EvalMain(int argc, char** argv) {
   po.replan_every = o.replan_every;
   po.action_samples = o.action_samples;
   po.target_gain = o.target_gain;
+  po.noise_level = o.noise_level;
   po.plan_from_demo = o.eval.plan_from_demo;
   const eval::AgentLoader trained = [po](const std::string& dir) {
     learning::TrainedRun r = learning::LoadTrainedRun(dir, po);

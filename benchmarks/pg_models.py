@@ -56,6 +56,10 @@ class PgNet(nn.Module):
         self.method, self.obs, self.c = method, obs, c
         if c.get("vel_frames", 0):
             raise ValueError("vel_frames > 0 (the policy's motion features) is not implemented in pg_models.py")
+        if c.get("noise_cond", 0):
+            raise ValueError("noise_cond 1 (the noise level as a policy input) is not implemented in pg_models.py")
+        if c.get("policy_goal", 2) != 2:
+            raise ValueError("policy_goal < 2 (the policy reads less of the goal than the proposal) is not implemented in pg_models.py")
         if obs == "rgb":
             self.conv1 = nn.Conv2d(3, 32, 8, stride=4)
             self.conv2 = nn.Conv2d(32, 64, 4, stride=2)

@@ -82,7 +82,7 @@ std::string ModelIdentity(const std::string& dir) {
 // whose identities differ (naming the key); threads, shard K and git may differ.
 const std::vector<std::string>& IdentityKeys() {
   static const std::vector<std::string> keys = {"command", "tasks_hash", "split", "seed", "horizon", "stop_on_success",
-                                     "action_mode", "plan_mean", "sample_noise", "finger_mode", "action_smooth", "max_target_m", "chunk_exec", "replan_every", "action_samples", "target_gain", "plan_from_demo", "only", "levels", "model_ids",
+                                     "action_mode", "plan_mean", "sample_noise", "finger_mode", "action_smooth", "max_target_m", "chunk_exec", "replan_every", "action_samples", "target_gain", "noise_level", "plan_from_demo", "only", "levels", "model_ids",
                                      "instances", "jobs", "shards"};
   return keys;
 }
@@ -101,6 +101,7 @@ std::string ConfigJson(const EvalConfig& o, const std::vector<AgentInfo>& ms, co
                   (o.chunk_exec > 0 ? std::to_string(o.chunk_exec) : std::string("null")) + ", \"replan_every\": " +
                   (o.replan_every > 0 ? std::to_string(o.replan_every) : std::string("null")) + ", \"action_samples\": " +
                   std::to_string(o.action_samples) + ", \"target_gain\": " + Num(o.target_gain) +
+                  ", \"noise_level\": " + (o.noise_level >= 0 ? Num(o.noise_level) : std::string("null")) +
                   ", \"plan_from_demo\": " + (o.eval.plan_from_demo ? "true" : "false") + ", \"only\": " + JsonString(o.only) +
                   ", \"levels\": [";
   for (size_t i = 0; i < o.eval.levels.size(); ++i) s += (i ? ", " : "") + Num(o.eval.levels[i]);

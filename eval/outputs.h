@@ -28,6 +28,7 @@ struct EvalConfig {
   int replan_every = 0;                          // > 0: overrides Play-LMP's replan_every
   double target_gain = -1;                       // >= 0: overrides the models' target_gain (position offset times this)
   int action_samples = 1;                        // > 1: learned policies act with the mean of this many samples
+  double noise_level = -1;                       // >= 0: overrides noise_cond models' noise_level
   EvalOptions eval;                              // seed, horizon, levels, stop_on_success, shard, threads
 };
 

@@ -96,6 +96,9 @@ void CommonFields(CommonConfig& c, std::vector<Field>& f) {
   D("state_noise", c.state_noise, 0.0, 10.0);
   D("object_noise", c.object_noise, 0.0, 10.0);
   D("noise_prob", c.noise_prob, 0.0, 1.0);
+  I("noise_cond", c.noise_cond, 0, 1);
+  D("noise_level", c.noise_level, 0.0, 1.0);
+  D("noise_cond_full", c.noise_cond_full, 0.0, 1.0);
   D("noise_along", c.noise_along, 0.0, 1.0);
   D("block_pos_noise", c.block_pos_noise, -1.0, 10.0);
   I("data_range", c.data_range, 0, 1);
@@ -137,6 +140,7 @@ std::vector<Field> Fields(AnyConfig& c) {
     f.push_back({"prior_layers", &l.prior_layers, nullptr, 1, 8});
     f.push_back({"beta", nullptr, &l.beta, 0.0, 1.0});
     f.push_back({"prior_noise", nullptr, &l.prior_noise, 0.0, 10.0});
+    f.push_back({"policy_goal", &l.policy_goal, nullptr, 0, 2});
   }
   return f;
 }
@@ -237,6 +241,10 @@ void ValidateConfig(const AnyConfig& config, const std::string& where) {
   if (c.method == Method::kLmp) {
     if (c.lmp.encoder_mlp && c.lmp.recog_frames < 2)
       Fail(where, "key 'recog_frames': the MLP encoder (encoder_mlp 1) needs at least 2 frames");
+    if (c.lmp.policy_goal < 2 && k.goal_delta)
+      Fail(where, "key 'policy_goal': not with goal_delta 1 (set goal_delta to 0)");
+    if (c.lmp.policy_goal == 1 && !k.goal_proprio)
+      Fail(where, "key 'policy_goal': 1 drops the goal's proprioception, which goal_proprio 0 already drops (use 2)");
     if (c.lmp.recog_frames > k.kappa_low)
       Fail(where, "key 'recog_frames': " + std::to_string(c.lmp.recog_frames) + " is more than kappa_low " +
                       std::to_string(k.kappa_low));

@@ -123,6 +123,13 @@ struct CommonConfig {
   // 2 cm on the gripper's position) even in closed loop, where it is exact. Measured no better
   // (GCBC, 0.5: docs/learning.md, seventh session).
   double noise_prob = 1.0;
+  // noise_cond = 1: every sample's input noise is multiplied by a level drawn U(0, 1), and the level
+  // is an input of the policy, so that one model has learned both the corrective, blurred answer of
+  // a noised input (level 1, what the default trains) and the sharp one of a clean input (level 0);
+  // in closed loop the policy reads noise_level (pg-eval --noise-level), 1 by default. 0 = off.
+  int noise_cond = 0;
+  double noise_level = 1.0;
+  double noise_cond_full = 0.0;  // noise_cond: the share of samples kept at level 1 (the rest U(0, 1))
   // The share of the gripper position's input noise kept along its direction of motion (the
   // recorded s_{t+1} - s_t of the policy's step, where the gripper moves at least 0.5 mm per step;
   // 1 = all of it, as before; 0 = the noise is perpendicular to the motion). The label of a noised
@@ -244,6 +251,11 @@ struct LmpConfig : CommonConfig {
   // The proposal's current-state input gets prior_noise times the policy's input noise in training
   // (0 = clean, the default): in closed loop the proposal reads states off the play data's paths.
   double prior_noise = 0.0;
+  // What of the goal the policy reads (the proposal always reads the goal as goal_proprio says):
+  // 2 = the goal (the paper's pi(a | s, s_g, z)); 1 = the goal without its proprioceptive part (the
+  // arm's pose and fingers at the window's end), so the arm's destination reaches the policy only
+  // through the plan; 0 = no goal at all, pi(a | s, z): the plan must carry all of the intent.
+  int policy_goal = 2;
 };
 struct GcbcConfig : CommonConfig {};
 struct BcConfig : CommonConfig {};

@@ -34,9 +34,12 @@ MemoryEstimate EstimateTraining(const AnyConfig& config, ObsKind obs, int img_h,
   int64_t gd = 0;
   if (UsesPlay(config.method)) gd = rgb ? c.image_embed : (c.goal_proprio ? F : F - P);
   int64_t pin = fd + VelDim(c) + gd;
+  if (config.method == Method::kLmp && config.lmp.policy_goal == 0) pin -= gd;
+  if (config.method == Method::kLmp && config.lmp.policy_goal == 1 && !rgb) pin -= P;
   if (c.goal_delta && !rgb) pin += gd;
   if (config.method == Method::kLmp) pin += config.lmp.z_dim;
   if (config.method == Method::kMtbc) pin += kNumTasks;
+  if (c.noise_cond) pin += 1;
   const int64_t H = c.policy_hidden, L = c.policy_layers, out = c.chunk * kActionDim * 3 * c.mixtures;
 
   MemoryEstimate m;

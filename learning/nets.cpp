@@ -22,11 +22,17 @@ int NetSpec::goal_dim() const {
   if (obs != ObsKind::kState) return c.image_embed;
   return c.goal_proprio ? FeatureDim(c) : FeatureDim(c) - ProprioDim(c);
 }
+int NetSpec::policy_goal_dim() const {
+  if (method() != Method::kLmp || config.lmp.policy_goal == 2) return goal_dim();
+  if (config.lmp.policy_goal == 0) return 0;
+  return obs == ObsKind::kState ? goal_dim() - ProprioDim(config.common()) : goal_dim();
+}
 int NetSpec::policy_in() const {
-  int n = feat_dim() + VelDim(config.common()) + goal_dim();
+  int n = feat_dim() + VelDim(config.common()) + policy_goal_dim();
   if (config.common().goal_delta && obs == ObsKind::kState) n += goal_dim();
   if (method() == Method::kLmp) n += config.lmp.z_dim;
   if (method() == Method::kMtbc) n += kNumTasks;
+  if (config.common().noise_cond) n += 1;
   return n;
 }
 
@@ -173,8 +179,15 @@ torch::Tensor NetImpl::PolicyInput(const torch::Tensor& feats, const torch::Tens
                                    const torch::Tensor& task) {
   const int64_t B = feats.size(0), T = feats.size(1);
   std::vector<torch::Tensor> parts{feats};
-  if (goal.defined()) {
-    parts.push_back(goal.unsqueeze(1).expand({B, T, goal.size(-1)}));
+  torch::Tensor g = goal;
+  if (g.defined() && spec_.method() == Method::kLmp && spec_.config.lmp.policy_goal < 2) {
+    // The proposal read the whole goal; the policy reads the scene's part of it, or nothing.
+    // (An rgb goal is the image embedding alone: nothing proprioceptive to drop.)
+    if (spec_.config.lmp.policy_goal == 0) g = torch::Tensor();
+    else if (spec_.obs == ObsKind::kState) g = g.slice(-1, ProprioDim(spec_.config.common()));
+  }
+  if (g.defined()) {
+    parts.push_back(g.unsqueeze(1).expand({B, T, g.size(-1)}));
     const CommonConfig& c = spec_.config.common();
     if (c.goal_delta && spec_.obs == ObsKind::kState) {
       const torch::Tensor now = c.goal_proprio ? feats : feats.slice(-1, ProprioDim(c));
@@ -219,6 +232,11 @@ Losses NetImpl::Loss(const Batch& b, const torch::Tensor& eps) {
   torch::Tensor steps = Features(b.states, b.images);
   if (b.vel.defined()) steps = torch::cat({steps, b.vel}, -1);
   if (b.noise.defined()) steps = steps + b.noise;
+  if (c.noise_cond) {
+    // The level the step's noise was drawn at (0 for clean inputs: the validation loss).
+    const torch::Tensor lv = b.noise_level.defined() ? b.noise_level : torch::zeros({steps.size(0), steps.size(1), 1});
+    steps = torch::cat({steps, lv}, -1);
+  }
   torch::Tensor goal, z, task;
   Losses L;
   L.kl = torch::zeros({});

@@ -37,6 +37,7 @@ struct NetSpec {
   Method method() const { return config.method; }
   int feat_dim() const;    // Phi(s) size
   int goal_dim() const;    // 0 for bc, mtbc
+  int policy_goal_dim() const;  // the part of the goal the policy reads (lmp policy_goal)
   int policy_in() const;
 };
 
@@ -53,6 +54,7 @@ struct Batch {
   torch::Tensor task;                        // [B] int64 (mtbc) or undefined
   torch::Tensor vel;                         // [B, P, VelDim] motion features (vel_frames > 0), or undefined
   torch::Tensor noise;                       // [B, P, F + VelDim] added to the policy's step input, or undefined
+  torch::Tensor noise_level;                 // [B, P, 1] (noise_cond): the level each sample's noise was scaled by
   torch::Tensor start_noise;                 // [B, 1, F + VelDim] (lmp prior_noise > 0) added to the proposal's state, or undefined
 };
 

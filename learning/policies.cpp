@@ -116,6 +116,12 @@ class NetPolicy : public rollout::Policy {
       fv = torch::cat({f, torch::from_blob(v, {1, 1, kVelDim}).clone()}, -1);
       if (history_.size() > static_cast<size_t>(H) + 1) history_.erase(history_.begin());
     }
+    if (c.noise_cond) {
+      // noise_cond: the input noise level the policy is told its state has (1 = the training's
+      // full noise, 0 = clean).
+      const float lv = static_cast<float>(opt_.noise_level >= 0 ? opt_.noise_level : c.noise_level);
+      fv = torch::cat({fv, torch::full({1, 1, 1}, lv)}, -1);
+    }
     if (t_ % replan_ == 0) {
       h_ = torch::Tensor();
       queue_.clear();

@@ -33,6 +33,8 @@ struct PolicyOptions {
                              // robot::Bounds()); 1 = as drawn
   int action_samples = 1;    // > 1: the executed action is the mean of this many independent samples
                              // (per dimension, rounded to a bin): less jitter, the same expected target
+  double noise_level = -1;   // >= 0: overrides the model's noise_level (noise_cond models: the input
+                             // noise level the policy is told its state has, 0 = clean)
   bool plan_from_demo = false;  // lmp diagnostics: the plan is one sample of plan recognition over the
                                 // goal's demo_states (rollout::Goal), kept for the whole episode (the
                                 // proposal is not used); a goal without demo_states is an error

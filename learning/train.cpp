@@ -120,8 +120,22 @@ Drawn Draw(const std::vector<EpisodeData>& eps, const WindowSampler& ws, Rng& rn
   // before), so that relative_observed can take the labels from the noised pose.
   torch::Tensor noise = InputNoise(spec, c.batch, static_cast<int64_t>(po.front().size()), rng);
   ScaleNoiseAlongMotion(spec, eps, w, po, &noise);
+  torch::Tensor level;
+  if (c.noise_cond && noise.defined()) {
+    // One level per sample, U(0, 1), drawn after the noise (off: no draw).
+    const int64_t B = noise.size(0), P = noise.size(1);
+    std::vector<float> lv(static_cast<size_t>(B * P));
+    for (auto& x : lv) {
+      x = static_cast<float>(rng.Uniform(0.0, 1.0));
+      // noise_cond_full > 0: that share at level 1 (one more draw per sample; none at 0).
+      if (c.noise_cond_full > 0 && rng.Uniform(0.0, 1.0) < c.noise_cond_full) x = 1.0f;
+    }
+    level = torch::from_blob(lv.data(), {B, P, 1}).clone();
+    noise = noise * level;
+  }
   d.batch = MakeBatch(eps, w, po, ro, spec.method() == Method::kMtbc, spec, swap ? &swaps : nullptr, &noise);
   d.batch.noise = noise;
+  if (level.defined()) d.batch.noise_level = level;
   if (spec.method() == Method::kLmp) d.eps = Noise(rng, c.batch, spec.config.lmp.z_dim);
   // prior_noise > 0 (lmp): the proposal's current state gets that share of the input noise, drawn
   // after everything else (off: no draw, the stream is unchanged).

@@ -646,6 +646,60 @@ TEST_CASE("Python (Debian python3-torch) computes the same action distribution a
   CHECK(res.out.find("same action distribution") != std::string::npos);
 }
 
+TEST_CASE("policy_goal (lmp): the policy reads the whole goal (2), the goal without the arm (1) or none (0); the proposal always the whole goal") {
+  torch::NoGradGuard ng;
+  std::vector<float> s(kStateDim, 0.1f), g(kStateDim, -0.2f);
+  s[19] = 1.0f;
+  for (int pg : {2, 1, 0}) {
+    NetSpec spec;
+    spec.config = DefaultConfig(Method::kLmp);
+    spec.config.lmp.policy_goal = pg;
+    spec.obs = ObsKind::kState;
+    const CommonConfig& cc = spec.config.common();
+    const int F = FeatureDim(cc), Pd = ProprioDim(cc);
+    spec.norm.mean.assign(F, 0.0f);
+    spec.norm.std.assign(F, 1.0f);
+    spec.range.lo.assign(kActionDim, -1.0);
+    spec.range.hi.assign(kActionDim, 1.0);
+    Net net(spec);
+    Rng rng(5);
+    net->Init(rng);
+    CHECK(net->spec().policy_in() == F + (pg == 2 ? F : pg == 1 ? F - Pd : 0) + spec.config.lmp.z_dim);
+    torch::Tensor sf = torch::empty({1, 1, F}), gf = torch::empty({1, 1, F});
+    Featurize(s.data(), cc, sf.data_ptr<float>());
+    Featurize(g.data(), cc, gf.data_ptr<float>());
+    const torch::Tensor f = net->Features(sf, torch::Tensor());
+    const torch::Tensor goal = net->Goal(net->Features(gf, torch::Tensor()).select(1, 0));
+    // The same goal with another arm pose, and with another scene.
+    torch::Tensor arm = goal.clone(), scene = goal.clone();
+    arm.narrow(-1, 0, Pd).add_(0.7);
+    scene.narrow(-1, Pd, F - Pd).add_(0.7);
+    const torch::Tensor z = torch::full({1, spec.config.lmp.z_dim}, 0.3f);
+    auto probs = [&](const torch::Tensor& gl) {
+      return ModlBinProbs(net->Policy(net->PolicyInput(f, gl, z, torch::Tensor()), torch::Tensor(), nullptr), 256, -7.0);
+    };
+    auto prop = [&](const torch::Tensor& gl) {
+      torch::Tensor mu, lv;
+      net->Propose(f.select(1, 0), gl, &mu, &lv);
+      return mu;
+    };
+    INFO("policy_goal " << pg);
+    const torch::Tensor p0 = probs(goal);
+    CHECK(torch::equal(p0, probs(arm)) == (pg < 2));
+    CHECK(torch::equal(p0, probs(scene)) == (pg == 0));
+    // The proposal reads the whole goal whatever the policy reads.
+    CHECK(!torch::equal(prop(goal), prop(arm)));
+    CHECK(!torch::equal(prop(goal), prop(scene)));
+  }
+  AnyConfig c = DefaultConfig(Method::kLmp);
+  c.lmp.policy_goal = 1;
+  c.common().goal_delta = 1;
+  CHECK_THROWS_WITH(ValidateConfig(c, "my.json"), Catch::Contains("policy_goal"));
+  c.common().goal_delta = 0;
+  c.common().goal_proprio = 0;
+  CHECK_THROWS_WITH(ValidateConfig(c, "my.json"), Catch::Contains("policy_goal"));
+}
+
 TEST_CASE("Pixels: the conv encoder path trains and acts on images") {
   test::TempDir dir;
   const std::string play = (dir.path / "rgb.h5").string();
@@ -766,13 +820,15 @@ TEST_CASE("validate_stop: training stops at the first validation that reaches it
 TEST_CASE("Memory estimate: the parameter count is the network's, the default configs fit in a few hundred MB") {
   for (Method m : {Method::kLmp, Method::kGcbc, Method::kBc, Method::kMtbc}) {
     for (ObsKind obs : {ObsKind::kState, ObsKind::kRgb}) {
-      for (int variant = 0; variant < 5; ++variant) {
+      for (int variant = 0; variant < 7; ++variant) {
         NetSpec spec;
         spec.config = variant == 1 ? PaperConfig(m) : DefaultConfig(m);
         if (variant == 1 || variant == 3) spec.config.common().goal_proprio = 0;
         if (variant == 2 || variant == 3) spec.config.common().goal_delta = 1;
         if (variant == 4) spec.config.common().vel_frames = 3;
         if (variant == 3) spec.config.common().chunk = 5;
+        if (variant == 5) spec.config.lmp.policy_goal = 0;
+        if (variant == 6) spec.config.lmp.policy_goal = 1;
         spec.obs = obs;
         spec.img_h = spec.img_w = obs == ObsKind::kRgb ? 64 : 0;
         const int F = FeatureDim(spec.config.common());
@@ -1010,4 +1066,35 @@ TEST_CASE("gain_near_m: a model whose labels were magnified near the block execu
     for (int k = 3; k < kActionDim; ++k) CHECK(g[t][k] == raw[t][k]);  // the override is the position's only
   }
   CHECK(partial == static_cast<int>(g.size()));
+}
+
+TEST_CASE("noise_cond: the level scales each sample's input noise and is the policy's input; off, the default's bytes") {
+  Data& d = Shared();
+  const std::string noise = ", \"state_noise\": 0.1";
+  const std::string off = ModelBytes("nc_off", Method::kGcbc, noise);
+  CHECK(off == ModelBytes("nc_zero", Method::kGcbc, noise + ", \"noise_cond\": 0, \"noise_level\": 0.5"));
+  CHECK(off != ModelBytes("nc_on", Method::kGcbc, noise + ", \"noise_cond\": 1"));
+  // The policy reads one more input: the level it is told its state has.
+  const Run r = TrainTiny(d.dir.path, "nc_policy", Method::kLmp, d.play, 20, 1, ObsKind::kState, {},
+                          "\"state_noise\": 0.1, \"noise_cond\": 1");
+  Net net = LoadNet(r.dir);
+  NetSpec plain_spec = net->spec();
+  plain_spec.config.common().noise_cond = 0;
+  CHECK(net->spec().policy_in() == plain_spec.policy_in() + 1);
+  auto run = [&](double level) {
+    PolicyOptions o;
+    o.noise_level = level;
+    auto p = LoadPolicies(r.dir, o)->Make();
+    p->Reset(TinyGoal(), 7);
+    std::vector<robot::Action> a;
+    for (int t = 0; t < 8; ++t) a.push_back(p->Act(TinyObs(t, 0.005 * t)));
+    return a;
+  };
+  const auto clean = run(0.0), same = run(0.0), noised = run(1.0);
+  bool differs = false;
+  for (size_t t = 0; t < clean.size(); ++t) {
+    for (int k = 0; k < kActionDim; ++k) CHECK(clean[t][k] == same[t][k]);
+    for (int k = 0; k < kActionDim; ++k) differs = differs || clean[t][k] != noised[t][k];
+  }
+  CHECK(differs);
 }
