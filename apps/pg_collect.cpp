@@ -71,6 +71,8 @@ int CollectMain(int argc, char** argv) {
   op("--op-offgrip", &oper.offgrip_m, "A flat block is gripped up to this far from its centre (m)", 0, 0.04);
   op("--op-detour", &oper.detour_probability, "Probability of a via point before a behaviour's first waypoint", 0, 1);
   op("--op-pause", &oper.pause_probability, "Probability of a hesitation at a random waypoint", 0, 1);
+  op("--op-rare-boost", &oper.rare_boost, "Weight multiplier of standing the block up, lifting it upright, and putting it "
+     "into and taking it out of the drawer (the scene's rarer states)", 0, 100);
   op("--op-expert-share", &oper.expert_share, "Probability that a behaviour is one of the experts' task plans", 0, 1);
   op("--op-rest", &oper.rest_seconds, "After each behaviour the arm rests U(0.3, this) seconds (0 = no rest)", 0, 10);
   op("--op-home", &oper.home_probability, "Probability of returning near the rest pose after a behaviour", 0, 1);

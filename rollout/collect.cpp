@@ -297,6 +297,7 @@ void Validate(const CollectConfig& c) {
       Fail("operator.segment_scale_min", "must not exceed operator.segment_scale_max");
     if (!(c.oper.exec_noise_m >= 0 && c.oper.exec_noise_m <= 0.1)) Fail("operator.exec_noise_m", "must be in [0, 0.1]");
     if (!(c.oper.exec_noise_rad >= 0 && c.oper.exec_noise_rad <= 0.5)) Fail("operator.exec_noise_rad", "must be in [0, 0.5]");
+    if (!(c.oper.rare_boost >= 0 && c.oper.rare_boost <= 100)) Fail("operator.rare_boost", "must be in [0, 100]");
     if (!(c.oper.exec_noise_steps >= 1 && c.oper.exec_noise_steps <= 1000))
       Fail("operator.exec_noise_steps", "must be in [1, 1000]");
   }
@@ -313,7 +314,7 @@ std::string OperatorJson(const tasks::OperatorOptions& o) {
       {"home_probability", o.home_probability}, {"expert_share", o.expert_share},
       {"rest_seconds", o.rest_seconds},
       {"segment_scale_min", o.segment_scale_min}, {"segment_scale_max", o.segment_scale_max},
-      {"retry_boost", o.retry_boost}, {"exec_noise_m", o.exec_noise_m}, {"exec_noise_rad", o.exec_noise_rad},
+      {"retry_boost", o.retry_boost}, {"rare_boost", o.rare_boost}, {"exec_noise_m", o.exec_noise_m}, {"exec_noise_rad", o.exec_noise_rad},
       {"exec_noise_steps", o.exec_noise_steps}};
   return j.dump();
 }

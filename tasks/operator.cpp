@@ -26,6 +26,12 @@ Eigen::Vector3d ShelfSpot(Rng& rng) { return {rng.Uniform(-0.40, -0.05), rng.Uni
 
 }  // namespace
 
+const std::vector<std::string>& Operator::RareBehaviours() {
+  static const std::vector<std::string> v = {"stand_up", "lift_upright", "put_in_drawer", "pick_from_drawer",
+                                             "sweep_into_drawer", "place_by_drawer"};
+  return v;
+}
+
 const std::vector<std::string>& Operator::Repertoire() {
   static const std::vector<std::string> r = {
       "open_door", "close_door", "slide_door_partly", "open_drawer", "close_drawer", "drawer_partly",
@@ -282,6 +288,11 @@ prim::Path Operator::Next(const Snapshot& s, Rng& rng, std::string* behaviour, c
   // Retrying: a behaviour that just failed to move the block is likely to be tried again.
   for (auto& ch : c)
     if (!retry.empty() && retry == ch.name) ch.weight *= o_.retry_boost;
+  if (o_.rare_boost != 1.0) {
+    const auto& rare = RareBehaviours();
+    for (auto& ch : c)
+      if (std::find(rare.begin(), rare.end(), ch.name) != rare.end()) ch.weight *= o_.rare_boost;
+  }
   double total = 0;
   for (const auto& ch : c) total += ch.weight;
   double r = rng.Uniform(0.0, total);

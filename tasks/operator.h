@@ -34,6 +34,10 @@ struct OperatorOptions {
   double home_probability = 0.0;      // after a behaviour, return near the arm's rest pose (where the experts start)
   double segment_scale_min = 0.8, segment_scale_max = 1.3;  // every segment's duration scaled by U(min, max)
   double retry_boost = 6.0;           // weight multiplier of a behaviour that just failed
+  // Weight multiplier of the behaviours that make or use the scene's rarer states: standing the
+  // block up and lifting it upright, putting it into the drawer and taking it out (RareBehaviours()).
+  // 1 = the default mix (no draw depends on it).
+  double rare_boost = 1.0;
   // Corrective play (DART, Laskey et al. 2017): > 0 executes the operator's target plus an
   // Ornstein-Uhlenbeck perturbation of this stationary standard deviation (m on the position,
   // rad on the orientation; the fingers are never perturbed), correlated over exec_noise_steps
@@ -62,6 +66,8 @@ class Operator {
   static std::vector<Task> ExpertFeasible(const Snapshot& s);
   // Names of every behaviour Next() can choose.
   static const std::vector<std::string>& Repertoire();
+  // The behaviours OperatorOptions::rare_boost weights.
+  static const std::vector<std::string>& RareBehaviours();
 
  private:
   const robot::Controller& c_;

@@ -137,6 +137,7 @@ TEST_CASE("Collect: corrective play stores the operator's targets as labels besi
   const auto j = nlohmann::json::parse(dart.info.config_json);
   CHECK(j.at("operator").at("exec_noise_m") == 0.01);
   CHECK(j.at("operator").at("exec_noise_steps") == 10.0);
+  CHECK(j.at("operator").at("rare_boost") == 1.0);
   physics::World w(test::ShippedModel());
   robot::Controller ctrl(test::ShippedModel());
   double max_pos = 0, sum_pos = 0;
@@ -177,4 +178,7 @@ TEST_CASE("Collect: corrective play stores the operator's targets as labels besi
   c.oper.exec_noise_m = 0.01;
   c.oper.exec_noise_steps = 0.5;
   CHECK_THROWS_WITH(rollout::Collect(c), Catch::StartsWith("operator.exec_noise_steps:"));
+  c.oper.exec_noise_steps = 10;
+  c.oper.rare_boost = -1;
+  CHECK_THROWS_WITH(rollout::Collect(c), Catch::StartsWith("operator.rare_boost:"));
 }

@@ -124,3 +124,33 @@ TEST_CASE("operator: rest_seconds ends every behaviour with the arm held still",
     }
   }
 }
+
+TEST_CASE("operator: rare_boost chooses the rarer states' behaviours more often; 1 changes nothing", "[tasks][operator]") {
+  robot::Controller c(test::ShippedModel());
+  Rng start_rng(6);
+  // The initial scene: a flat block on the desk, so that stand_up is one of the choices.
+  const Snapshot s = Snap(c, c.InitialState(0.01, start_rng));
+  OperatorOptions plain, one, boosted;
+  plain.expert_share = one.expert_share = boosted.expert_share = 0.0;
+  one.rare_boost = 1.0;
+  boosted.rare_boost = 20.0;
+  CHECK(OperatorOptions().rare_boost == 1.0);
+  const auto& rare = Operator::RareBehaviours();
+  const auto& all = Operator::Repertoire();
+  for (const auto& n : rare) CHECK(std::find(all.begin(), all.end(), n) != all.end());
+  int n_plain = 0, n_boosted = 0;
+  for (uint64_t seed = 0; seed < 60; ++seed) {
+    Rng r0(seed), r1(seed), r2(seed);
+    std::string a, b, d;
+    const prim::Path pa = Operator(c, plain).Next(s, r0, &a);
+    const prim::Path pb = Operator(c, one).Next(s, r1, &b);
+    Operator(c, boosted).Next(s, r2, &d);
+    CHECK(a == b);  // the same choice and the same draws after it
+    CHECK(r0.NextU64() == r1.NextU64());
+    n_plain += std::find(rare.begin(), rare.end(), a) != rare.end();
+    n_boosted += std::find(rare.begin(), rare.end(), d) != rare.end();
+  }
+  INFO("rare behaviours in 60: " << n_plain << " plain, " << n_boosted << " boosted 20x");
+  CHECK(n_boosted > 2 * n_plain);
+  CHECK(n_boosted >= 30);
+}
