@@ -231,6 +231,8 @@ void ValidateConfig(const AnyConfig& config, const std::string& where) {
   if (k.policy_frames > k.kappa_low - 1)
     Fail(where, "key 'policy_frames': " + std::to_string(k.policy_frames) + " is more than the kappa_low - 1 = " +
                     std::to_string(k.kappa_low - 1) + " steps a window has before its goal");
+  if (k.noise_cond && !(k.state_noise > 0))
+    Fail(where, "key 'noise_cond': needs input noise (state_noise > 0) whose level it conditions on");
   if (k.vel_frames > 0 && k.goal_delta)
     Fail(where, "key 'vel_frames': not with goal_delta 1 (set one of them to 0)");
   if (k.chunk > 1 && !k.policy_mlp)

@@ -495,6 +495,9 @@ void Train(const TrainOptions& in) {
   } else if (!o.tasks.empty()) {
     Fail(resume ? in.resume + "/config.json: key 'tasks'" : "--tasks", "only for --method bc");
   }
+  if (o.obs == ObsKind::kRgb && r.config.common().noise_cond)
+    Fail(resume ? in.resume + "/config.json: key 'noise_cond'" : (o.config_path.empty() ? std::string("config") : o.config_path) + ": key 'noise_cond'",
+         "pixel models get no input noise to condition on");
   torch::set_num_threads(o.threads);
   TrainData td = LoadTrainData(o.data, o.method, o.obs);
   {  // Before any network is allocated: refuse a config this machine cannot hold.

@@ -820,7 +820,7 @@ TEST_CASE("validate_stop: training stops at the first validation that reaches it
 TEST_CASE("Memory estimate: the parameter count is the network's, the default configs fit in a few hundred MB") {
   for (Method m : {Method::kLmp, Method::kGcbc, Method::kBc, Method::kMtbc}) {
     for (ObsKind obs : {ObsKind::kState, ObsKind::kRgb}) {
-      for (int variant = 0; variant < 7; ++variant) {
+      for (int variant = 0; variant < 8; ++variant) {
         NetSpec spec;
         spec.config = variant == 1 ? PaperConfig(m) : DefaultConfig(m);
         if (variant == 1 || variant == 3) spec.config.common().goal_proprio = 0;
@@ -829,6 +829,7 @@ TEST_CASE("Memory estimate: the parameter count is the network's, the default co
         if (variant == 3) spec.config.common().chunk = 5;
         if (variant == 5) spec.config.lmp.policy_goal = 0;
         if (variant == 6) spec.config.lmp.policy_goal = 1;
+        if (variant == 7) spec.config.common().noise_cond = 1;
         spec.obs = obs;
         spec.img_h = spec.img_w = obs == ObsKind::kRgb ? 64 : 0;
         const int F = FeatureDim(spec.config.common());
@@ -1097,4 +1098,9 @@ TEST_CASE("noise_cond: the level scales each sample's input noise and is the pol
     for (int k = 0; k < kActionDim; ++k) differs = differs || clean[t][k] != noised[t][k];
   }
   CHECK(differs);
+  // Without input noise there is no level to condition on.
+  AnyConfig c = DefaultConfig(Method::kGcbc);
+  c.common().noise_cond = 1;
+  c.common().state_noise = 0.0;
+  CHECK_THROWS_WITH(ValidateConfig(c, "my.json"), Catch::Contains("noise_cond"));
 }
