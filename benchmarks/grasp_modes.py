@@ -1,12 +1,20 @@
 #!/usr/bin/python3
-# Classify grasp rollouts from policy_trace output: never held / held not lifted / lifted then lost / success
+"""How a model's grasp rollouts end, from benchmarks/policy_trace (its own policy seed), per task:
+success / lifted then lost / held, never lifted / never held / lifted, not at the goal.
+"Held" = the fingers 40-60 mm apart (the block's 5 cm); "lifted" = held with the block 30 mm above
+its start. Run from the project root after building:
+  /usr/bin/python3 benchmarks/grasp_modes.py RUN_DIR grasp_flat,grasp_upright,grasp_lift [EXPERT.h5]
+One line per rollout goes to stderr, the counts per task to stdout (docs/learning.md, eleventh
+session)."""
 import subprocess, sys, re
+if len(sys.argv) < 3:
+    sys.exit(__doc__)
 model, tasks = sys.argv[1], sys.argv[2].split(',')
-env = None
+expert = sys.argv[3] if len(sys.argv) > 3 else 'runs/main/expert.h5'
 for task in tasks:
     counts = {}
     for i in range(10):
-        out = subprocess.run(['build/benchmarks/policy_trace', model, 'runs/main/expert.h5', 'val', task, str(i), '--every', '1'],
+        out = subprocess.run(['build/benchmarks/policy_trace', model, expert, 'val', task, str(i), '--every', '1'],
                              capture_output=True, text=True).stdout.splitlines()
         head = out[0]
         succ = ' success 1' in head
