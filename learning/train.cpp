@@ -495,16 +495,17 @@ void Train(const TrainOptions& in) {
   } else if (!o.tasks.empty()) {
     Fail(resume ? in.resume + "/config.json: key 'tasks'" : "--tasks", "only for --method bc");
   }
+  // Where the config came from, for the errors about it.
+  const std::string config_where =
+      resume ? in.resume + "/config.json" : (o.config_path.empty() ? std::string("the default config") : o.config_path);
   if (o.obs == ObsKind::kRgb && r.config.common().noise_cond)
-    Fail(resume ? in.resume + "/config.json: key 'noise_cond'" : (o.config_path.empty() ? std::string("config") : o.config_path) + ": key 'noise_cond'",
-         "pixel models get no input noise to condition on");
+    Fail(config_where + ": key 'noise_cond'", "pixel models get no input noise to condition on");
   torch::set_num_threads(o.threads);
   TrainData td = LoadTrainData(o.data, o.method, o.obs);
   {  // Before any network is allocated: refuse a config this machine cannot hold.
     int64_t longest = 0;
     for (const auto& e : td.train) longest = std::max(longest, e.n);
-    CheckMemory(EstimateTraining(r.config, o.obs, td.h, td.w, longest),
-                resume ? in.resume + "/config.json" : (o.config_path.empty() ? std::string("the default config") : o.config_path));
+    CheckMemory(EstimateTraining(r.config, o.obs, td.h, td.w, longest), config_where);
   }
   // The labels as the config asks (label_lead, then label_gain), once, before any per-task split.
   auto relabel = [&](std::vector<EpisodeData>* eps) {
