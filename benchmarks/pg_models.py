@@ -88,13 +88,15 @@ class PgNet(nn.Module):
             layers.append(nn.Linear(n, 2 * c["z_dim"]))
             self.prior = nn.ModuleList(layers)
         if c.get("policy_mlp", 0):
-            dims = [pin] + [c["policy_hidden"]] * c["policy_layers"]
+            dims = [pin + 2 * c.get("fourier", 0)] + [c["policy_hidden"]] * c["policy_layers"]
             self.policy_mlp = nn.ModuleList([nn.Linear(a, b) for a, b in zip(dims[:-1], dims[1:])])
         else:
             self.policy_rnn = nn.GRU(pin, c["policy_hidden"], num_layers=c["policy_layers"], batch_first=True)
         self.policy_out = nn.Linear(c["policy_hidden"], c.get("chunk", 1) * ACTION_DIM * 3 * c["mixtures"])
         self.register_buffer("norm_mean", torch.zeros(F_DIM))
         self.register_buffer("norm_std", torch.ones(F_DIM))
+        if c.get("fourier", 0):  # random Fourier features of the policy's input (a buffer of the model)
+            self.register_buffer("fourier_proj", torch.zeros(pin, c["fourier"]))
 
     def features(self, states, images=None):
         z = (states - self.norm_mean) / self.norm_std
@@ -152,6 +154,9 @@ class PgNet(nn.Module):
     def policy(self, inp, h=None):
         if hasattr(self, "policy_mlp"):
             out = inp
+            if hasattr(self, "fourier_proj"):
+                p = inp @ self.fourier_proj
+                out = torch.cat([inp, torch.sin(p), torch.cos(p)], -1)
             for layer in self.policy_mlp:
                 out = F.relu(layer(out))
         else:

@@ -88,6 +88,8 @@ void CommonFields(CommonConfig& c, std::vector<Field>& f) {
   I("policy_mlp", c.policy_mlp, 0, 1);
   I("policy_hidden", c.policy_hidden, 1, 8192);
   I("policy_layers", c.policy_layers, 1, 8);
+  I("fourier", c.fourier, 0, 4096);
+  D("fourier_scale", c.fourier_scale, 0.0, 1000.0);
   I("mixtures", c.mixtures, 1, 64);
   I("bins", c.bins, 2, 65536);
   D("log_scale_min", c.log_scale_min, -20.0, 0.0);
@@ -235,6 +237,8 @@ void ValidateConfig(const AnyConfig& config, const std::string& where) {
     Fail(where, "key 'noise_cond': needs input noise (state_noise > 0) whose level it conditions on");
   if (k.vel_frames > 0 && k.goal_delta)
     Fail(where, "key 'vel_frames': not with goal_delta 1 (set one of them to 0)");
+  if (k.fourier > 0 && !k.policy_mlp)
+    Fail(where, "key 'fourier': Fourier input features need the MLP policy (policy_mlp 1)");
   if (k.chunk > 1 && !k.policy_mlp)
     Fail(where, "key 'chunk': action chunks need the MLP policy (policy_mlp 1)");
   if (k.chunk_exec > k.chunk)

@@ -89,6 +89,12 @@ struct CommonConfig {
   int policy_mlp = 1;
   int policy_hidden = 256;
   int policy_layers = 3;
+  // fourier = F > 0: the policy's input x (standardised) is extended by 2F random Fourier features
+  // [sin(x W), cos(x W)] (Tancik et al. 2020), W a fixed [input, F] matrix of N(0, fourier_scale^2)
+  // entries drawn with the weights (a buffer of the model). They let an MLP draw sharp boundaries in
+  // its input (where to go down, where to close) at little cost. 0 = the input as it is.
+  int fourier = 0;
+  double fourier_scale = 1.0;
   int mixtures = 10;
   int bins = 256;
   double log_scale_min = -7.0;

@@ -78,7 +78,7 @@ NetImpl::NetImpl(const NetSpec& spec) : spec_(spec) {
   }
   if (c.policy_mlp) {
     policy_mlp = register_module("policy_mlp", torch::nn::ModuleList());
-    int in = spec.policy_in();
+    int in = spec.policy_in() + 2 * c.fourier;
     for (int i = 0; i < c.policy_layers; ++i) {
       policy_mlp->push_back(torch::nn::Linear(in, c.policy_hidden));
       in = c.policy_hidden;
@@ -96,6 +96,7 @@ NetImpl::NetImpl(const NetSpec& spec) : spec_(spec) {
     Fail("model", "action range needs " + std::to_string(kActionDim) + " values per end");
   norm_mean = register_buffer("norm_mean", torch::from_blob(const_cast<float*>(spec.norm.mean.data()), {F}).clone());
   norm_std = register_buffer("norm_std", torch::from_blob(const_cast<float*>(spec.norm.std.data()), {F}).clone());
+  if (c.fourier > 0) fourier_proj = register_buffer("fourier_proj", torch::zeros({spec.policy_in(), c.fourier}));
 }
 
 void NetImpl::Init(Rng& rng) {
@@ -117,6 +118,13 @@ void NetImpl::Init(Rng& rng) {
     std::vector<float> v(static_cast<size_t>(p.numel()));
     for (auto& x : v) x = static_cast<float>(rng.Uniform(-bound, bound));
     p.copy_(torch::from_blob(v.data(), p.sizes()));
+  }
+  // After every parameter, so that without it the weights are those of before.
+  if (fourier_proj.defined()) {
+    const double sc = spec_.config.common().fourier_scale;
+    std::vector<float> v(static_cast<size_t>(fourier_proj.numel()));
+    for (auto& x : v) x = static_cast<float>(sc * rng.Normal());
+    fourier_proj.copy_(torch::from_blob(v.data(), fourier_proj.sizes()));
   }
 }
 
@@ -206,6 +214,10 @@ Modl NetImpl::Policy(const torch::Tensor& input, const torch::Tensor& h, torch::
   torch::Tensor hidden;
   if (policy_mlp) {
     hidden = input;
+    if (fourier_proj.defined()) {
+      const torch::Tensor p = torch::matmul(input, fourier_proj);
+      hidden = torch::cat({input, torch::sin(p), torch::cos(p)}, -1);
+    }
     for (size_t i = 0; i < policy_mlp->size(); ++i)
       hidden = torch::relu(policy_mlp[i]->as<torch::nn::Linear>()->forward(hidden));
     if (h_out) *h_out = torch::Tensor();

@@ -10,7 +10,8 @@
 //                      spec's action range
 // Parameter names (a documented layout Python mirrors, benchmarks/pg_models.py):
 //   conv1-3, vis_fc1, vis_fc2 (rgb), recog_mlp.<i> or recog_rnn, recog_out, prior.<i> (lmp),
-//   policy_mlp.<i> or policy_rnn, policy_out; buffers norm_mean, norm_std (feature size).
+//   policy_mlp.<i> or policy_rnn, policy_out; buffers norm_mean, norm_std (feature size), and
+//   fourier_proj [policy input, fourier] when fourier > 0.
 #pragma once
 
 #include <torch/torch.h>
@@ -99,6 +100,7 @@ class NetImpl : public torch::nn::Module {
   torch::nn::ModuleList policy_mlp{nullptr};
   torch::nn::Linear policy_out{nullptr};
   torch::Tensor norm_mean, norm_std;
+  torch::Tensor fourier_proj;  // [policy_in, fourier] (fourier > 0), drawn in Init()
 };
 TORCH_MODULE(Net);
 

@@ -619,7 +619,11 @@ TEST_CASE("Action chunks: k steps' labels are learned, a chunk is executed open 
 
 TEST_CASE("Python (Debian python3-torch) computes the same action distribution as C++") {
   Data& d = Shared();
-  const Run r = TrainTiny(d.dir.path, "py_lmp", Method::kLmp, d.play, 20);
+  // The default layout, and the policy with random Fourier input features (fourier > 0).
+  for (const std::string extra : {std::string(), std::string("\"fourier\": 16, \"fourier_scale\": 2.0")}) {
+  INFO("extra keys: " << extra);
+  const Run r = TrainTiny(d.dir.path, extra.empty() ? "py_lmp" : "py_lmp_fourier", Method::kLmp, d.play, 20, 1,
+                          ObsKind::kState, {}, extra);
   Net net = LoadNet(r.dir);
   torch::NoGradGuard ng;
   std::vector<float> s(kStateDim, 0.1f), g(kStateDim, -0.2f);
@@ -644,6 +648,44 @@ TEST_CASE("Python (Debian python3-torch) computes the same action distribution a
   INFO(res.out << res.err);
   CHECK(res.exit_code == 0);
   CHECK(res.out.find("same action distribution") != std::string::npos);
+  }
+}
+
+TEST_CASE("fourier: the policy reads 2F sin/cos features of a fixed N(0, scale^2) projection; off, the default's bytes") {
+  const std::string off = ModelBytes("ff_off", Method::kGcbc, "");
+  CHECK(off == ModelBytes("ff_zero", Method::kGcbc, ", \"fourier\": 0, \"fourier_scale\": 5.0"));
+  CHECK(off != ModelBytes("ff_on", Method::kGcbc, ", \"fourier\": 32"));
+  Data& d = Shared();
+  const Run r = TrainTiny(d.dir.path, "ff_lmp", Method::kLmp, d.play, 20, 1, ObsKind::kState, {},
+                          "\"fourier\": 64, \"fourier_scale\": 3.0");
+  Net net = LoadNet(r.dir);
+  torch::Tensor proj, first;
+  for (auto& [name, t] : net->NamedTensors()) {
+    if (name == "fourier_proj") proj = t;
+    if (name == "policy_mlp.0.weight") first = t;
+  }
+  REQUIRE(proj.defined());
+  CHECK(proj.size(0) == net->spec().policy_in());
+  CHECK(proj.size(1) == 64);
+  CHECK(first.size(1) == net->spec().policy_in() + 2 * 64);
+  // Drawn N(0, 3^2), and not trained (a buffer): the saved values are the drawn ones, whose
+  // standard deviation over the matrix's entries is near 3.
+  CHECK(proj.std().item<double>() == Approx(3.0).epsilon(0.05));
+  CHECK(std::abs(proj.mean().item<double>()) < 0.1);
+  // The features reach the output: with the projection zeroed, the same weights give another
+  // distribution (sin 0 = 0, cos 0 = 1 for every feature).
+  torch::NoGradGuard ng;
+  const torch::Tensor in = torch::full({1, 1, net->spec().policy_in()}, 0.3f);
+  const torch::Tensor a = net->Policy(in, torch::Tensor(), nullptr).means.clone();
+  proj.zero_();
+  const torch::Tensor b = net->Policy(in, torch::Tensor(), nullptr).means;
+  CHECK(!torch::allclose(a, b));
+  // Only for the MLP policy.
+  AnyConfig c = DefaultConfig(Method::kGcbc);
+  c.common().fourier = 8;
+  c.common().policy_mlp = 0;
+  c.common().policy_frames = 0;
+  CHECK_THROWS_WITH(ValidateConfig(c, "my.json"), Catch::Contains("'fourier'"));
 }
 
 TEST_CASE("policy_goal (lmp): the policy reads the whole goal (2), the goal without the arm (1) or none (0); the proposal always the whole goal") {
