@@ -173,6 +173,11 @@ AnyConfig DefaultConfig(Method m) {
     // 43% with 256 units at 30k (docs/learning.md, "Scale on the chained plans"). bc and mtbc keep
     // 256, the size their figures were measured with.
     c.common().policy_hidden = 512;
+    // GCBC: 3 x 1024 (since the twelfth session of 2026-12-24). On all 10 validation instances per
+    // task, three seeds: 76.1 / 71.7 / 73.9%, mean 73.9, against 69.4 / 73.3 / 63.3, mean 68.7, at
+    // 512 units (docs/learning.md, "Width, third seed"). An update costs 3.4 times a 512-unit one;
+    // the main job runs GCBC in a lane of its own.
+    if (m == Method::kGcbc) c.common().policy_hidden = 1024;
     // GCBC: input noise on the arm only (object_noise 0). Validation success (all 10 instances per
     // task) 69.4 / 73.3% on seeds 1 / 2 against 59.4 / 57.2% with the scene noised as well
     // (docs/learning.md, "The scene's input noise"); LMP did not gain (seed 1: 71.1 against 76.7).

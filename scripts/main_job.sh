@@ -159,11 +159,15 @@ run_queue() {  # runs the queued trainings, $threads at a time, with a progress 
   done
 }
 models=()
-for s in $seeds; do  # the longest training first: the lanes finish together
-  enqueue bc "$out/expert.h5" "$steps_bc" "$s" "$out/models/bc_s$s"; models+=("$out/models/bc_s$s")
-  enqueue lmp "$out/play.h5" "$steps_lmp" "$s" "$out/models/lmp_s$s"; models+=("$out/models/lmp_s$s")
-  enqueue gcbc "$out/play.h5" "$steps_gcbc" "$s" "$out/models/gcbc_s$s"; models+=("$out/models/gcbc_s$s")
-  enqueue mtbc "$out/expert.h5" "$steps_mtbc" "$s" "$out/models/mtbc_s$s"; models+=("$out/models/mtbc_s$s")
+# The longest trainings first, so that the lanes finish together: with two lanes GCBC (3 x 1024,
+# about 1200 s on the idle machine) has one, LMP (about 800 s) then BC (about 400 s) the other,
+# and Multitask BC follows in whichever frees first. The evaluation lists the models as before.
+for s in $seeds; do
+  enqueue gcbc "$out/play.h5" "$steps_gcbc" "$s" "$out/models/gcbc_s$s"
+  enqueue lmp "$out/play.h5" "$steps_lmp" "$s" "$out/models/lmp_s$s"
+  enqueue bc "$out/expert.h5" "$steps_bc" "$s" "$out/models/bc_s$s"
+  enqueue mtbc "$out/expert.h5" "$steps_mtbc" "$s" "$out/models/mtbc_s$s"
+  models+=("$out/models/bc_s$s" "$out/models/lmp_s$s" "$out/models/gcbc_s$s" "$out/models/mtbc_s$s")
 done
 stage "train: Play-LMP ($steps_lmp updates), Play-GCBC ($steps_gcbc), Multitask BC ($steps_mtbc), BC (18 x $steps_bc); seeds $seeds; $threads at a time"
 run_queue

@@ -77,7 +77,7 @@ TEST_CASE("Configs: round trip, unknown keys, ranges and types fail in one line 
   CHECK(DefaultConfig(Method::kGcbc).gcbc.kappa_low == 16);  // gcbc: shorter windows than lmp (docs/learning.md)
   CHECK(DefaultConfig(Method::kGcbc).gcbc.kappa_high == 96);
   // The play methods' policy is 512 wide (docs/learning.md); bc and mtbc keep 256.
-  CHECK(DefaultConfig(Method::kGcbc).gcbc.policy_hidden == 512);
+  CHECK(DefaultConfig(Method::kGcbc).gcbc.policy_hidden == 1024);
   CHECK(DefaultConfig(Method::kLmp).lmp.policy_hidden == 512);
   CHECK(DefaultConfig(Method::kBc).bc.policy_hidden == 256);
   CHECK(DefaultConfig(Method::kMtbc).mtbc.policy_hidden == 256);
