@@ -10,8 +10,8 @@
 #
 #   scripts/main_job.sh [--full] [--out DIR] [--threads N]
 #
-# default  23-32 minutes on 2 cores (23.4 at 01929b0; about 32 on the slower machine of the
-#          dfbffaf run): 180 min of play, 100/10/10 expert demos per task, 22.5k updates for LMP,
+# default  about 32 minutes on 2 cores (1904 s at 4b05114 on a slow day; the 512-unit GCBC of
+#          01929b0 took 17.4-23.4): 180 min of play, 100/10/10 expert demos per task, 22.5k updates for LMP,
 #          15k for GCBC, 5k for Multitask BC, up to 2.5k per BC task (a task stops once all 10 of
 #          its validation instances succeed), each model kept at its best closed-loop validation
 #          success (val split; every 5k updates for LMP and GCBC), robustness at 0, 0.1, ..., 0.4 m.
