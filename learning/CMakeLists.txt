@@ -8,5 +8,7 @@ target_include_directories(pg_learn_data PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 # The torch translation units (torch/torch.h precompiled: ~27 s per unit without it).
 add_library(pg_learning modl.cpp nets.cpp model_io.cpp train.cpp policies.cpp run_dir.cpp latent.cpp)
-target_link_libraries(pg_learning PUBLIC pg_learn_data ${TORCH_LIBRARIES} PRIVATE nlohmann_json::nlohmann_json)
+# gomp: learning/policies.cpp sets the OpenMP thread count of the thread a policy acts on (the
+# runtime torch and Debian's OpenBLAS use).
+target_link_libraries(pg_learning PUBLIC pg_learn_data ${TORCH_LIBRARIES} PRIVATE nlohmann_json::nlohmann_json gomp)
 target_precompile_headers(pg_learning PRIVATE <torch/torch.h>)

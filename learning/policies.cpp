@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <omp.h>
 #include <vector>
 
 #include "core/error.h"
@@ -37,11 +38,38 @@ torch::Tensor ObsFeatures(Net& net, const rollout::Observation& o) {
   return net->Features(st, img);
 }
 
+// A policy acts on one input at a time, on whichever thread runs its rollout. Torch's matrix
+// products go to OpenBLAS's OpenMP build, which splits a product over omp_get_max_threads() of the
+// calling thread: 1 on the thread that set it (torch::set_num_threads), the machine's core count on
+// every other (a rollout worker). From 1024 units on (OpenBLAS threads a product above
+// 65536 x 4 multiply-adds) each worker's batch-1 step then waited on an OpenMP team of its own;
+// beside two trainings on two cores a 1024-unit GCBC's evaluation ran 11 times slower (155 s
+// against 13.6 s for 20 rollouts). A policy's step therefore runs on one OpenMP thread, and the
+// calling thread's setting is restored after it (pg-train validates on its training thread).
+thread_local int step_omp_threads = 0;  // PolicyStepOmpThreads()
+
+class OneOmpThread {
+ public:
+  OneOmpThread() : prev_(omp_get_max_threads()) {
+    if (prev_ != 1) omp_set_num_threads(1);
+    step_omp_threads = omp_get_max_threads();
+  }
+  ~OneOmpThread() {
+    if (prev_ != 1) omp_set_num_threads(prev_);
+  }
+  OneOmpThread(const OneOmpThread&) = delete;
+  OneOmpThread& operator=(const OneOmpThread&) = delete;
+
+ private:
+  int prev_;
+};
+
 class NetPolicy : public rollout::Policy {
  public:
   NetPolicy(std::map<int, Net> nets, PolicyOptions opt) : nets_(std::move(nets)), opt_(opt) {}
 
   void Reset(const rollout::Goal& goal, uint64_t seed) override {
+    OneOmpThread one;
     torch::InferenceMode im;
     rng_ = Rng(seed);
     goal_ = rollout::Goal();
@@ -97,6 +125,7 @@ class NetPolicy : public rollout::Policy {
   }
 
   robot::Action Act(const rollout::Observation& obs) override {
+    OneOmpThread one;
     torch::InferenceMode im;
     const NetSpec& spec = net_->spec();
     const CommonConfig& c = spec.config.common();
@@ -261,6 +290,8 @@ class Factory : public rollout::PolicyFactory {
 };
 
 }  // namespace
+
+int PolicyStepOmpThreads() { return step_omp_threads; }
 
 std::unique_ptr<rollout::PolicyFactory> PoliciesFromNets(std::map<int, Net> nets, const PolicyOptions& opt) {
   if (nets.empty()) Fail("policy", "no networks");

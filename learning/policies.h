@@ -8,7 +8,8 @@
 // (and at every replan) and its first chunk_exec actions are executed one per Act call.
 // Actions are drawn from the mixture of discretized logistics (or its mode with action_mode), then
 // mapped from the bin back to robot::Bounds(). All randomness comes from Reset's seed.
-// Torch's intra-op thread count is global: LoadPolicies sets it when `threads` > 0.
+// Torch's intra-op thread count is global: LoadPolicies sets it when `threads` > 0. A policy's
+// Reset and Act run on one OpenMP thread whatever the calling thread's setting (restored after).
 #pragma once
 
 #include <memory>
@@ -43,5 +44,8 @@ struct PolicyOptions {
 // `dir` is a run directory of pg-train (or a bc task's subdirectory). Throws a one-line pg::Error
 // on missing or damaged files.
 std::unique_ptr<rollout::PolicyFactory> LoadPolicies(const std::string& dir, const PolicyOptions& options = {});
+// The OpenMP thread count (omp_get_max_threads) the last policy step on the calling thread ran
+// with: 1 after any Reset or Act; 0 before the first.
+int PolicyStepOmpThreads();
 
 }  // namespace pg::learning

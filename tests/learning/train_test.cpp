@@ -5,6 +5,8 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <omp.h>
+#include <thread>
 
 #include "core/error.h"
 #include "learning/curve.h"
@@ -1145,4 +1147,33 @@ TEST_CASE("noise_cond: the level scales each sample's input noise and is the pol
   c.common().noise_cond = 1;
   c.common().state_noise = 0.0;
   CHECK_THROWS_WITH(ValidateConfig(c, "my.json"), Catch::Contains("noise_cond"));
+}
+
+TEST_CASE("A policy acts on one OpenMP thread and leaves the calling thread's setting as it found it") {
+  // OpenBLAS (OpenMP build) threads a product by the calling thread's omp_get_max_threads(): on a
+  // rollout worker that is the core count unless set. The step's actions must not depend on it,
+  // and the caller's setting (pg-train trains on the thread it validates on) must survive a step.
+  Data& d = Shared();
+  const Run r = TrainTiny(d.dir.path, "omp_policy", Method::kLmp, d.play, 10);
+  auto act = [&](int omp_threads) {
+    std::vector<robot::Action> a;
+    int after_reset = 0, after_act = 0, inside = 0;
+    std::thread t([&] {
+      omp_set_num_threads(omp_threads);
+      auto p = LoadPolicies(r.dir, PolicyOptions())->Make();
+      p->Reset(TinyGoal(), 5);
+      after_reset = omp_get_max_threads();
+      for (int k = 0; k < 6; ++k) a.push_back(p->Act(TinyObs(k, 0.005 * k)));
+      after_act = omp_get_max_threads();
+      inside = PolicyStepOmpThreads();
+    });
+    t.join();
+    CHECK(after_reset == omp_threads);
+    CHECK(after_act == omp_threads);
+    CHECK(inside == 1);  // the step itself ran on one OpenMP thread
+    return a;
+  };
+  const auto one = act(1), three = act(3);
+  for (size_t k = 0; k < one.size(); ++k)
+    for (int i = 0; i < kActionDim; ++i) CHECK(one[k][i] == three[k][i]);
 }
