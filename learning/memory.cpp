@@ -46,7 +46,7 @@ MemoryEstimate EstimateTraining(const AnyConfig& config, ObsKind obs, int img_h,
   int64_t n = 0;
   if (rgb) n += Linear(3 * 8 * 8, 32) + Linear(32 * 4 * 4, 64) + Linear(64 * 3 * 3, 64) + Linear(128, 256) + Linear(256, c.image_embed);
   if (c.policy_mlp) {
-    n += Linear(pin + 2 * c.fourier, H) + pin * c.fourier;  // the Fourier projection is a buffer
+    n += Linear(pin + 2 * c.fourier, H);  // (the Fourier projection is a buffer, not a parameter)
     for (int64_t i = 1; i < L; ++i) n += Linear(H, H);
   } else {
     n += Gru(pin, H, L, 1);
