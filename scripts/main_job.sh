@@ -160,7 +160,7 @@ run_queue() {  # runs the queued trainings, $threads at a time, with a progress 
 }
 models=()
 # The longest trainings first, so that the lanes finish together: with two lanes GCBC (3 x 1024,
-# about 1200 s on the idle machine) has one, LMP (about 800 s) then BC (about 400 s) the other,
+# 1447 s at 4b05114) has one, LMP (907 s) then BC (about 540 s) the other,
 # and Multitask BC follows in whichever frees first. The evaluation lists the models as before.
 for s in $seeds; do
   enqueue gcbc "$out/play.h5" "$steps_gcbc" "$s" "$out/models/gcbc_s$s"

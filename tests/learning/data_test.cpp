@@ -76,7 +76,7 @@ TEST_CASE("Configs: round trip, unknown keys, ranges and types fail in one line 
   CHECK(DefaultConfig(Method::kBc).bc.kappa_high == 2);  // bc: a window is one step and the next
   CHECK(DefaultConfig(Method::kGcbc).gcbc.kappa_low == 16);  // gcbc: shorter windows than lmp (docs/learning.md)
   CHECK(DefaultConfig(Method::kGcbc).gcbc.kappa_high == 96);
-  // The play methods' policy is 512 wide (docs/learning.md); bc and mtbc keep 256.
+  // GCBC's policy is 1024 wide, LMP's 512 (docs/learning.md); bc and mtbc keep 256.
   CHECK(DefaultConfig(Method::kGcbc).gcbc.policy_hidden == 1024);
   CHECK(DefaultConfig(Method::kLmp).lmp.policy_hidden == 512);
   CHECK(DefaultConfig(Method::kBc).bc.policy_hidden == 256);

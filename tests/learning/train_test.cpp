@@ -623,33 +623,33 @@ TEST_CASE("Python (Debian python3-torch) computes the same action distribution a
   Data& d = Shared();
   // The default layout, and the policy with random Fourier input features (fourier > 0).
   for (const std::string extra : {std::string(), std::string("\"fourier\": 16, \"fourier_scale\": 2.0")}) {
-  INFO("extra keys: " << extra);
-  const Run r = TrainTiny(d.dir.path, extra.empty() ? "py_lmp" : "py_lmp_fourier", Method::kLmp, d.play, 20, 1,
-                          ObsKind::kState, {}, extra);
-  Net net = LoadNet(r.dir);
-  torch::NoGradGuard ng;
-  std::vector<float> s(kStateDim, 0.1f), g(kStateDim, -0.2f);
-  s[0] = 0.05f, g[0] = 0.3f, s[19] = 1.0f;
-  const torch::Tensor st = torch::from_blob(s.data(), {1, 1, kStateDim}).clone();
-  const torch::Tensor gt = torch::from_blob(g.data(), {1, 1, kStateDim}).clone();
-  const CommonConfig& cc = net->spec().config.common();
-  torch::Tensor sf = torch::empty({1, 1, FeatureDim(cc)}), gf = torch::empty({1, 1, FeatureDim(cc)});
-  Featurize(s.data(), cc, sf.data_ptr<float>());
-  Featurize(g.data(), cc, gf.data_ptr<float>());
-  const torch::Tensor f = net->Features(sf, torch::Tensor());
-  const torch::Tensor goal = net->Goal(net->Features(gf, torch::Tensor()).select(1, 0));
-  torch::Tensor mu, lv;
-  net->Propose(f.select(1, 0), goal, &mu, &lv);
-  const Modl m = net->Policy(net->PolicyInput(f, goal, mu, torch::Tensor()), torch::Tensor(), nullptr);
-  const torch::Tensor probs = ModlBinProbs(m, 256, -7.0).reshape({kActionDim, 256});
-  const std::string io = r.dir + "/python_check.pt";
-  const std::vector<char> bytes = PickleTensors({{"state", st.view({kStateDim})}, {"goal", gt.view({kStateDim})},
-                                                 {"z", mu.view({-1})}, {"probs", probs}});
-  test::WriteBytes(io, std::string(bytes.begin(), bytes.end()));
-  const auto res = test::Run("/usr/bin/python3 " PG_SOURCE_DIR "/benchmarks/pg_models.py check " + r.dir + " " + io);
-  INFO(res.out << res.err);
-  CHECK(res.exit_code == 0);
-  CHECK(res.out.find("same action distribution") != std::string::npos);
+    INFO("extra keys: " << extra);
+    const Run r = TrainTiny(d.dir.path, extra.empty() ? "py_lmp" : "py_lmp_fourier", Method::kLmp, d.play, 20, 1,
+                            ObsKind::kState, {}, extra);
+    Net net = LoadNet(r.dir);
+    torch::NoGradGuard ng;
+    std::vector<float> s(kStateDim, 0.1f), g(kStateDim, -0.2f);
+    s[0] = 0.05f, g[0] = 0.3f, s[19] = 1.0f;
+    const torch::Tensor st = torch::from_blob(s.data(), {1, 1, kStateDim}).clone();
+    const torch::Tensor gt = torch::from_blob(g.data(), {1, 1, kStateDim}).clone();
+    const CommonConfig& cc = net->spec().config.common();
+    torch::Tensor sf = torch::empty({1, 1, FeatureDim(cc)}), gf = torch::empty({1, 1, FeatureDim(cc)});
+    Featurize(s.data(), cc, sf.data_ptr<float>());
+    Featurize(g.data(), cc, gf.data_ptr<float>());
+    const torch::Tensor f = net->Features(sf, torch::Tensor());
+    const torch::Tensor goal = net->Goal(net->Features(gf, torch::Tensor()).select(1, 0));
+    torch::Tensor mu, lv;
+    net->Propose(f.select(1, 0), goal, &mu, &lv);
+    const Modl m = net->Policy(net->PolicyInput(f, goal, mu, torch::Tensor()), torch::Tensor(), nullptr);
+    const torch::Tensor probs = ModlBinProbs(m, 256, -7.0).reshape({kActionDim, 256});
+    const std::string io = r.dir + "/python_check.pt";
+    const std::vector<char> bytes = PickleTensors({{"state", st.view({kStateDim})}, {"goal", gt.view({kStateDim})},
+                                                   {"z", mu.view({-1})}, {"probs", probs}});
+    test::WriteBytes(io, std::string(bytes.begin(), bytes.end()));
+    const auto res = test::Run("/usr/bin/python3 " PG_SOURCE_DIR "/benchmarks/pg_models.py check " + r.dir + " " + io);
+    INFO(res.out << res.err);
+    CHECK(res.exit_code == 0);
+    CHECK(res.out.find("same action distribution") != std::string::npos);
   }
 }
 
@@ -864,7 +864,7 @@ TEST_CASE("validate_stop: training stops at the first validation that reaches it
 TEST_CASE("Memory estimate: the parameter count is the network's, the default configs fit in a few hundred MB") {
   for (Method m : {Method::kLmp, Method::kGcbc, Method::kBc, Method::kMtbc}) {
     for (ObsKind obs : {ObsKind::kState, ObsKind::kRgb}) {
-      for (int variant = 0; variant < 8; ++variant) {
+      for (int variant = 0; variant < 9; ++variant) {
         NetSpec spec;
         spec.config = variant == 1 ? PaperConfig(m) : DefaultConfig(m);
         if (variant == 1 || variant == 3) spec.config.common().goal_proprio = 0;
@@ -874,6 +874,7 @@ TEST_CASE("Memory estimate: the parameter count is the network's, the default co
         if (variant == 5) spec.config.lmp.policy_goal = 0;
         if (variant == 6) spec.config.lmp.policy_goal = 1;
         if (variant == 7) spec.config.common().noise_cond = 1;
+        if (variant == 8) spec.config.common().fourier = 16;  // the projection is a buffer: not counted
         spec.obs = obs;
         spec.img_h = spec.img_w = obs == ObsKind::kRgb ? 64 : 0;
         const int F = FeatureDim(spec.config.common());
