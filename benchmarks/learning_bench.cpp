@@ -1,7 +1,8 @@
 // learning_bench: ms per training update of Play-LMP, Play-GCBC and BC at the default size on state
-// observations (the default batch, windows of kappa 48), the same network in Python
-// (benchmarks/pg_models.py under /usr/bin/python3, torch.optim.Adam) timed in the same run, and one
-// policy step at batch 1. Usage: learning_bench [--threads T] [--steps N] (--help).
+// observations (the default batch, windows of kappa 48) with the policy's products in float32 and in
+// bfloat16 (config key bf16 1 and 2), the same network in Python (benchmarks/pg_models.py under
+// /usr/bin/python3, torch.optim.Adam) timed in the same run, and one policy step at batch 1.
+// Usage: learning_bench [--threads T] [--steps N] (--help).
 #include <unistd.h>
 
 #include <algorithm>
@@ -28,9 +29,10 @@ double Median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-NetSpec Spec(Method m) {
+NetSpec Spec(Method m, int bf16) {
   NetSpec s;
   s.config = DefaultConfig(m);
+  s.config.common().bf16 = bf16;
   const int F = FeatureDim(s.config.common());
   s.norm.mean.assign(F, 0.0f);
   s.norm.std.assign(F, 1.0f);
@@ -40,8 +42,8 @@ NetSpec Spec(Method m) {
 
 // One update of the default config (MLP policy: policy_frames steps per window, recognition over
 // recog_frames frames) with random inputs of the batch's shapes.
-double CppStep(Method m, int steps, int kappa) {
-  const NetSpec spec = Spec(m);
+double CppStep(Method m, int steps, int kappa, int bf16) {
+  const NetSpec spec = Spec(m, bf16);
   const CommonConfig& c = spec.config.common();
   Net net(spec);
   Rng rng(1);
@@ -84,10 +86,10 @@ double PythonStep(Method m, int steps, int threads, int kappa, const std::string
   return at == std::string::npos ? NAN : std::atof(out.c_str() + at + 7);
 }
 
-double PolicyStep(int n) {
+double PolicyStep(Method m, int n, int bf16) {
   const std::string dir = std::filesystem::temp_directory_path() / ("pg_bench_policy_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
-  Net net(Spec(Method::kLmp));
+  Net net(Spec(m, bf16));
   Rng rng(2);
   net->Init(rng);
   SaveNet(dir, net, -1);
@@ -107,8 +109,8 @@ double PolicyStep(int n) {
   }
   double mean = 0;
   for (double x : t) mean += x;
-  std::printf("policy step at batch 1 (lmp default, replan every 32): median %.3f ms, mean %.3f ms over %d steps\n",
-              Median(t), mean / n, n);
+  std::printf("policy step at batch 1 (%s default, bf16 %d): median %.3f ms, mean %.3f ms over %d steps\n",
+              MethodName(m), bf16, Median(t), mean / n, n);
   return Median(t);
 }
 
@@ -149,15 +151,20 @@ int main(int argc, char** argv) {
               "%d threads, median of %d updates\n", DefaultConfig(Method::kLmp).common().batch,
               DefaultConfig(Method::kLmp).common().policy_frames, threads, steps);
   for (Method m : {Method::kLmp, Method::kGcbc, Method::kBc}) {
-    const double cpp = CppStep(m, steps, kappa);
-    std::printf("%-5s C++ %8.2f ms per update\n", MethodName(m), cpp);
-    std::fflush(stdout);
+    const int def = DefaultConfig(m).common().bf16;
+    for (int bf16 : {0, 1, 2}) {
+      const double cpp = CppStep(m, steps, kappa, bf16);
+      std::printf("%-5s C++ %8.2f ms per update (bf16 %d%s; width %d)\n", MethodName(m), cpp, bf16,
+                  bf16 == def ? ", the default" : "", DefaultConfig(m).common().policy_hidden);
+      std::fflush(stdout);
+    }
   }
   // The same network in Python (benchmarks/pg_models.py) on its whole-window layout, as a check
   // that the kernels are the same: Python times every step of a kappa window (more work).
   const double py = PythonStep(Method::kGcbc, steps, threads, kappa, script);
   std::printf("gcbc  Python whole-window (%d steps x batch) %8.2f ms per update\n", kappa, py);
   torch::set_num_threads(1);
-  PolicyStep(2000);
+  for (Method m : {Method::kLmp, Method::kGcbc})
+    for (int bf16 : {0, 2}) PolicyStep(m, 2000, bf16);
   return 0;
 }

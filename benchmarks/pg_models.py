@@ -50,6 +50,13 @@ def featurize(state, c):
     return out
 
 
+def linear_bf16(x, layer):
+    """learning/nets.cpp LinearBf16: x, W and b rounded to bfloat16; the product rounded to
+    bfloat16, then the bias added (and the sum rounded)."""
+    bf = torch.bfloat16
+    return torch.matmul(x.to(bf), layer.weight.to(bf).t()) + layer.bias.to(bf)
+
+
 class PgNet(nn.Module):
     def __init__(self, method, obs, c, img_hw=(0, 0)):
         super().__init__()
@@ -157,11 +164,16 @@ class PgNet(nn.Module):
             if hasattr(self, "fourier_proj"):
                 p = inp @ self.fourier_proj
                 out = torch.cat([inp, torch.sin(p), torch.cos(p)], -1)
-            for layer in self.policy_mlp:
-                out = F.relu(layer(out))
+            bf16 = self.c.get("bf16", 0)  # hidden-to-hidden (1) and output (2) products in bfloat16
+            for i, layer in enumerate(self.policy_mlp):
+                out = F.relu(linear_bf16(out, layer) if bf16 > 0 and i > 0 else layer(out))
+            if bf16 > 1:
+                o = linear_bf16(out, self.policy_out).float()
+            else:
+                o = self.policy_out(out.float())
         else:
             out, h = self.policy_rnn(inp, h)
-        o = self.policy_out(out)
+            o = self.policy_out(out)
         # With action chunks (config "chunk" k > 1): k steps' dimensions, step-major (step i at 8i..8i+7).
         o = o.view(*o.shape[:-1], self.c.get("chunk", 1) * ACTION_DIM, 3 * self.c["mixtures"])
         logits, means, log_scales = o.chunk(3, -1)

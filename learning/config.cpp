@@ -90,6 +90,7 @@ void CommonFields(CommonConfig& c, std::vector<Field>& f) {
   I("policy_layers", c.policy_layers, 1, 8);
   I("fourier", c.fourier, 0, 4096);
   D("fourier_scale", c.fourier_scale, 0.0, 1000.0);
+  I("bf16", c.bf16, 0, 2);
   I("mixtures", c.mixtures, 1, 64);
   I("bins", c.bins, 2, 65536);
   D("log_scale_min", c.log_scale_min, -20.0, 0.0);
@@ -178,6 +179,12 @@ AnyConfig DefaultConfig(Method m) {
     // 512 units (docs/learning.md, "Width, third seed"). An update costs 3.4 times a 512-unit one;
     // the main job runs GCBC in a lane of its own.
     if (m == Method::kGcbc) c.common().policy_hidden = 1024;
+    // GCBC: the policy's hidden-to-hidden and output products in bfloat16 (bf16 2, since the
+    // thirteenth session of 2026-12-24). An update of the 3 x 1024 policy runs 2.5-3.4 times faster
+    // (build/benchmarks/learning_bench), and validation success on all 10 instances per task over
+    // three seeds is level with float32's (docs/learning.md, "bfloat16 products"). LMP keeps
+    // float32: on seed 1 both bfloat16 levels scored about 10 points below it.
+    if (m == Method::kGcbc) c.common().bf16 = 2;
     // GCBC: input noise on the arm only (object_noise 0). Validation success (all 10 instances per
     // task) 69.4 / 73.3% on seeds 1 / 2 against 59.4 / 57.2% with the scene noised as well
     // (docs/learning.md, "The scene's input noise"); LMP did not gain (seed 1: 71.1 against 76.7).
@@ -200,6 +207,7 @@ AnyConfig PaperConfig(Method m) {
   k.batch = 32;
   k.lr = 1e-4;
   k.cosine = 0;
+  k.bf16 = 0;  // the paper's recurrent policy, in float32
   if (!UsesPlay(m)) k.kappa_low = 32, k.kappa_high = 64;
   if (m == Method::kGcbc) k.kappa_low = 64, k.kappa_high = 160;  // the recurrent learner's windows
   if (m == Method::kLmp) {
@@ -244,6 +252,9 @@ void ValidateConfig(const AnyConfig& config, const std::string& where) {
     Fail(where, "key 'vel_frames': not with goal_delta 1 (set one of them to 0)");
   if (k.fourier > 0 && !k.policy_mlp)
     Fail(where, "key 'fourier': Fourier input features need the MLP policy (policy_mlp 1)");
+  if (k.bf16 > 0 && !k.policy_mlp)
+    Fail(where, "key 'bf16': bfloat16 products need the MLP policy (policy_mlp 1); set bf16 0 for a recurrent policy "
+                "(gcbc's default is 2)");
   if (k.chunk > 1 && !k.policy_mlp)
     Fail(where, "key 'chunk': action chunks need the MLP policy (policy_mlp 1)");
   if (k.chunk_exec > k.chunk)

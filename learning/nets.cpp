@@ -38,6 +38,13 @@ int NetSpec::policy_in() const {
 
 namespace {
 int ConvOut(int n, int k, int s) { return (n - k) / s + 1; }
+// y = x W^T + b with x, W and b rounded to bfloat16: the product (oneDNN sums in float32) is
+// rounded to bfloat16, then the bias is added and the sum rounded again (the arithmetic of
+// F::linear on a [B, T, in] input). The rounding is differentiable: the gradients reach the
+// float32 weights as float32.
+torch::Tensor LinearBf16(const torch::Tensor& x, const torch::Tensor& w, const torch::Tensor& b) {
+  return torch::matmul(x.to(torch::kBFloat16), w.to(torch::kBFloat16).t()) + b.to(torch::kBFloat16);
+}
 }  // namespace
 
 NetImpl::NetImpl(const NetSpec& spec) : spec_(spec) {
@@ -218,16 +225,25 @@ Modl NetImpl::Policy(const torch::Tensor& input, const torch::Tensor& h, torch::
       const torch::Tensor p = torch::matmul(input, fourier_proj);
       hidden = torch::cat({input, torch::sin(p), torch::cos(p)}, -1);
     }
-    for (size_t i = 0; i < policy_mlp->size(); ++i)
-      hidden = torch::relu(policy_mlp[i]->as<torch::nn::Linear>()->forward(hidden));
+    const int bf16 = spec_.config.common().bf16;
+    for (size_t i = 0; i < policy_mlp->size(); ++i) {
+      auto* l = policy_mlp[i]->as<torch::nn::Linear>();
+      // bf16: the hidden-to-hidden products in bfloat16 (config.h); the input layer in float32.
+      hidden = torch::relu(bf16 > 0 && i > 0 ? LinearBf16(hidden, l->weight, l->bias) : l->forward(hidden));
+    }
     if (h_out) *h_out = torch::Tensor();
+    if (bf16 > 1) return SplitModl(LinearBf16(hidden, policy_out->weight, policy_out->bias).to(torch::kFloat32));
+    if (bf16 > 0) hidden = hidden.to(torch::kFloat32);
   } else {
     auto r = h.defined() ? policy_rnn->forward(input, h) : policy_rnn->forward(input);
     if (h_out) *h_out = std::get<1>(r);
     hidden = std::get<0>(r);
   }
+  return SplitModl(policy_out(hidden));
+}
+
+Modl NetImpl::SplitModl(torch::Tensor o) const {
   const int K = spec_.config.common().mixtures;
-  torch::Tensor o = policy_out(hidden);
   std::vector<int64_t> shape(o.sizes().begin(), o.sizes().end() - 1);
   shape.push_back(spec_.config.common().chunk * kActionDim);  // step-major: step i's dims at 8i..8i+7
   shape.push_back(3 * K);

@@ -81,6 +81,8 @@ class NetImpl : public torch::nn::Module {
                             const torch::Tensor& task);
   // GRU over the input from hidden state h (undefined = zeros); returns the MODL and sets *h_out.
   Modl Policy(const torch::Tensor& input, const torch::Tensor& h, torch::Tensor* h_out);
+  // The policy head's output [..., chunk * 8 * 3K] split into the mixture's parameters.
+  Modl SplitModl(torch::Tensor o) const;
 
   // eps: [B, z_dim] standard normal noise (lmp) for the reparameterised sample.
   Losses Loss(const Batch& b, const torch::Tensor& eps);

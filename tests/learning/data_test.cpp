@@ -81,6 +81,11 @@ TEST_CASE("Configs: round trip, unknown keys, ranges and types fail in one line 
   CHECK(DefaultConfig(Method::kLmp).lmp.policy_hidden == 512);
   CHECK(DefaultConfig(Method::kBc).bc.policy_hidden == 256);
   CHECK(DefaultConfig(Method::kMtbc).mtbc.policy_hidden == 256);
+  // bfloat16 products: GCBC only (docs/learning.md, "bfloat16 products").
+  CHECK(DefaultConfig(Method::kGcbc).gcbc.bf16 == 2);
+  CHECK(DefaultConfig(Method::kLmp).lmp.bf16 == 0);
+  CHECK(DefaultConfig(Method::kBc).bc.bf16 == 0);
+  CHECK(DefaultConfig(Method::kMtbc).mtbc.bf16 == 0);
   CHECK(PaperConfig(Method::kGcbc).gcbc.kappa_low == 64);
   // Every method floors the normaliser's standard deviations at 0.05 (docs/learning.md, "The
   // normaliser's floor"): 0.01 let near-constant columns of one task's demos blow up in closed loop.

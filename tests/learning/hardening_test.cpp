@@ -428,7 +428,7 @@ TEST_CASE("issue 16: pg-train estimates a config's memory and refuses one that c
   test::WriteTinyPlay(play, 3, 120);
   // Every value within its allowed range, together far beyond any machine: a GRU policy of 8 x 8192
   // over whole windows of 4096 samples (~1.5 TB of activations). It was OOM-killed after ~20 s.
-  test::WriteBytes(cfg, R"({"policy_mlp": 0, "policy_frames": 0, "policy_hidden": 8192, "policy_layers": 8,
+  test::WriteBytes(cfg, R"({"policy_mlp": 0, "policy_frames": 0, "bf16": 0, "policy_hidden": 8192, "policy_layers": 8,
                             "batch": 4096, "kappa_low": 100, "kappa_high": 110})");
   const std::string out = (dir.path / "run").string();
   Refused(kTrain, "--method gcbc --data " + play + " --steps 5 --out " + out + " --config " + cfg,

@@ -615,17 +615,19 @@ TEST_CASE("Action chunks: k steps' labels are learned, a chunk is executed open 
   // chunk_exec above chunk, or chunks on a recurrent policy: refused naming the key.
   CHECK_THROWS_WITH(ParseConfig(Method::kGcbc, R"({"chunk": 2, "chunk_exec": 3})", "c.json"),
                     "c.json: key 'chunk_exec': 3 is more than the chunk of 2 actions");
-  CHECK_THROWS_WITH(ParseConfig(Method::kGcbc, R"({"chunk": 2, "policy_mlp": 0, "policy_frames": 0})", "c.json"),
+  CHECK_THROWS_WITH(ParseConfig(Method::kGcbc, R"({"chunk": 2, "policy_mlp": 0, "policy_frames": 0, "bf16": 0})", "c.json"),
                     "c.json: key 'chunk': action chunks need the MLP policy (policy_mlp 1)");
 }
 
 TEST_CASE("Python (Debian python3-torch) computes the same action distribution as C++") {
   Data& d = Shared();
-  // The default layout, and the policy with random Fourier input features (fourier > 0).
-  for (const std::string extra : {std::string(), std::string("\"fourier\": 16, \"fourier_scale\": 2.0")}) {
+  // The default layout, the policy with random Fourier input features (fourier > 0), and with its
+  // hidden and output products in bfloat16 (bf16 2).
+  const std::vector<std::pair<std::string, std::string>> variants = {
+      {"py_lmp", ""}, {"py_lmp_fourier", "\"fourier\": 16, \"fourier_scale\": 2.0"}, {"py_lmp_bf16", "\"bf16\": 2, \"policy_layers\": 3"}};
+  for (const auto& [name, extra] : variants) {
     INFO("extra keys: " << extra);
-    const Run r = TrainTiny(d.dir.path, extra.empty() ? "py_lmp" : "py_lmp_fourier", Method::kLmp, d.play, 20, 1,
-                            ObsKind::kState, {}, extra);
+    const Run r = TrainTiny(d.dir.path, name, Method::kLmp, d.play, 20, 1, ObsKind::kState, {}, extra);
     Net net = LoadNet(r.dir);
     torch::NoGradGuard ng;
     std::vector<float> s(kStateDim, 0.1f), g(kStateDim, -0.2f);
@@ -685,9 +687,52 @@ TEST_CASE("fourier: the policy reads 2F sin/cos features of a fixed N(0, scale^2
   // Only for the MLP policy.
   AnyConfig c = DefaultConfig(Method::kGcbc);
   c.common().fourier = 8;
+  c.common().bf16 = 0;
   c.common().policy_mlp = 0;
   c.common().policy_frames = 0;
   CHECK_THROWS_WITH(ValidateConfig(c, "my.json"), Catch::Contains("'fourier'"));
+}
+
+TEST_CASE("bf16: the policy's hidden (1) and output (2) products in bfloat16; gcbc's default 2, lmp's 0; same seed, same bytes") {
+  // LMP's default is float32: an explicit 0 gives its bytes, bfloat16 others, the same on a rerun.
+  const std::string off = ModelBytes("bf_off", Method::kLmp, "");
+  CHECK(off == ModelBytes("bf_zero", Method::kLmp, ", \"bf16\": 0"));
+  const std::string on = ModelBytes("bf_on", Method::kLmp, ", \"bf16\": 2");
+  CHECK(on != off);
+  CHECK(on == ModelBytes("bf_on_again", Method::kLmp, ", \"bf16\": 2"));
+  // GCBC's default is level 2.
+  const std::string gcbc = ModelBytes("bf_gcbc", Method::kGcbc, "");
+  CHECK(gcbc == ModelBytes("bf_gcbc_2", Method::kGcbc, ", \"bf16\": 2"));
+  CHECK(gcbc != ModelBytes("bf_gcbc_0", Method::kGcbc, ", \"bf16\": 0"));
+  // The same weights at each level: level 2 is the trained model itself; each level rounds more
+  // products, so the three distributions differ, and only by bfloat16's rounding.
+  Data& d = Shared();
+  const Run r = TrainTiny(d.dir.path, "bf_lmp", Method::kLmp, d.play, 20, 1, ObsKind::kState, {},
+                          "\"bf16\": 2, \"policy_layers\": 3");
+  Net net = LoadNet(r.dir);
+  torch::NoGradGuard ng;
+  const int P = net->spec().policy_in();
+  const torch::Tensor in = torch::linspace(-2.0, 2.0, P).view({1, 1, P});
+  auto means = [&](int level) {
+    NetSpec spec = net->spec();
+    spec.config.common().bf16 = level;
+    Net n(spec);
+    auto src = net->NamedTensors(), dst = n->NamedTensors();
+    REQUIRE(src.size() == dst.size());
+    for (size_t i = 0; i < src.size(); ++i) dst[i].second.copy_(src[i].second);
+    return n->Policy(in, torch::Tensor(), nullptr).means.clone();
+  };
+  const torch::Tensor m0 = means(0), m1 = means(1), m2 = means(2);
+  CHECK(torch::equal(m2, net->Policy(in, torch::Tensor(), nullptr).means));
+  CHECK(!torch::equal(m0, m1));
+  CHECK(!torch::equal(m1, m2));
+  CHECK(torch::allclose(m0, m2, 0.0, 0.05));
+  CHECK(m2.scalar_type() == torch::kFloat32);
+  // Only for the MLP policy.
+  CHECK_THROWS_WITH(ParseConfig(Method::kGcbc, R"({"bf16": 1, "policy_mlp": 0, "policy_frames": 0})", "c.json"),
+                    "c.json: key 'bf16': bfloat16 products need the MLP policy (policy_mlp 1); set bf16 0 for a "
+                    "recurrent policy (gcbc's default is 2)");
+  CHECK_THROWS_WITH(ParseConfig(Method::kGcbc, R"({"bf16": 3})", "c.json"), Catch::Contains("'bf16'"));
 }
 
 TEST_CASE("policy_goal (lmp): the policy reads the whole goal (2), the goal without the arm (1) or none (0); the proposal always the whole goal") {
