@@ -10,8 +10,8 @@
 #
 #   scripts/main_job.sh [--full] [--out DIR] [--threads N]
 #
-# default  about 32 minutes on 2 cores (1904 s at 4b05114 on a slow day; the 512-unit GCBC of
-#          01929b0 took 17.4-23.4): 180 min of play, 100/10/10 expert demos per task, 22.5k updates for LMP,
+# default  about 28 minutes on 2 cores (1653 s at df50419; 1904 s at 4b05114 with GCBC's products
+#          in float32, 17.4-23.4 min with the 512-unit GCBC of 01929b0): 180 min of play, 100/10/10 expert demos per task, 22.5k updates for LMP,
 #          15k for GCBC, 5k for Multitask BC, up to 2.5k per BC task (a task stops once all 10 of
 #          its validation instances succeed), each model kept at its best closed-loop validation
 #          success (val split; every 5k updates for LMP and GCBC), robustness at 0, 0.1, ..., 0.4 m.
@@ -42,7 +42,7 @@ while [ $# -gt 0 ]; do
     --full) full=1 ;;
     --out) out="$2"; shift ;;
     --threads) threads="$2"; shift ;;
-    -h|--help) sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,20p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "main_job.sh: error: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift
@@ -159,9 +159,10 @@ run_queue() {  # runs the queued trainings, $threads at a time, with a progress 
   done
 }
 models=()
-# The longest trainings first, so that the lanes finish together: with two lanes GCBC (3 x 1024,
-# 1447 s at 4b05114) has one, LMP (907 s) then BC (about 540 s) the other,
-# and Multitask BC follows in whichever frees first. The evaluation lists the models as before.
+# The longest trainings first, so that the lanes finish together: with two lanes GCBC (3 x 1024 in
+# bfloat16, about 650 s at df50419) and LMP (about 1150 s) start together, BC (about 500 s) follows
+# GCBC in its lane, and Multitask BC (about 120 s) the first lane to free. The evaluation lists the
+# models as before.
 for s in $seeds; do
   enqueue gcbc "$out/play.h5" "$steps_gcbc" "$s" "$out/models/gcbc_s$s"
   enqueue lmp "$out/play.h5" "$steps_lmp" "$s" "$out/models/lmp_s$s"
