@@ -180,7 +180,7 @@ AnyConfig DefaultConfig(Method m) {
     // the main job runs GCBC in a lane of its own.
     if (m == Method::kGcbc) c.common().policy_hidden = 1024;
     // GCBC: the policy's hidden-to-hidden and output products in bfloat16 (bf16 2, since the
-    // thirteenth session of 2026-12-24). An update of the 3 x 1024 policy runs 2.5-3.4 times faster
+    // thirteenth session of 2026-12-24). An update of the 3 x 1024 policy runs 2.3-3.4 times faster
     // (build/benchmarks/learning_bench), and validation success on all 10 instances per task over
     // three seeds is level with float32's (docs/learning.md, "bfloat16 products"). LMP keeps
     // float32: on seed 1 both bfloat16 levels scored about 10 points below it.

@@ -99,7 +99,7 @@ struct CommonConfig {
   // bfloat16 (inputs and weights rounded to 8 significant bits, sums in float32 inside oneDNN), the
   // input layer and the output layer in float32; 2: the output layer too. The weights, their
   // gradients and Adam's moments stay float32 (mixed precision). On a CPU with AVX512-BF16 a
-  // 1024 x 1024 product runs about 4 times faster than in float32 (a 3 x 1024 update 2.2 times).
+  // 1024 x 1024 product runs about 4 times faster than in float32 (a 3 x 1024 policy update 2.3-3.4 times).
   // The results then depend on the CPU's bfloat16 kernel as the float32 ones do on its BLAS kernel.
   // Training and inference use the same precision. 0 = float32 throughout (and needed by the
   // recurrent policy, policy_mlp 0). DefaultConfig gives gcbc 2, the others 0 (docs/learning.md).
