@@ -193,6 +193,13 @@ AnyConfig DefaultConfig(Method m) {
     // No goal: a window of 2 is a uniformly drawn step (and the one after it).
     c.common().kappa_low = 2;
     c.common().kappa_high = 2;
+    // BC: the policy's hidden and output products in bfloat16 (bf16 2, since the fourteenth
+    // session of 2026-12-24). An update runs about 4 times faster (learning_bench beside two
+    // trainings: 4.2 against 16.4 ms), which makes room in the main job's lane for GCBC's longer
+    // schedule; on the validation split (all 10 instances per task, seed 1) the 18 models scored
+    // 92.2% against 89.4 in float32 (docs/learning.md, "bfloat16 products"). Multitask BC keeps
+    // float32 (not measured).
+    if (m == Method::kBc) c.common().bf16 = 2;
   }
   return c;
 }

@@ -10,14 +10,15 @@
 #
 #   scripts/main_job.sh [--full] [--out DIR] [--threads N]
 #
-# default  about 28 minutes on 2 cores (1653 s at df50419; 1904 s at 4b05114 with GCBC's products
-#          in float32, 17.4-23.4 min with the 512-unit GCBC of 01929b0): 180 min of play, 100/10/10 expert demos per task, 22.5k updates for LMP,
-#          15k for GCBC, 5k for Multitask BC, up to 2.5k per BC task (a task stops once all 10 of
-#          its validation instances succeed), each model kept at its best closed-loop validation
-#          success (val split; every 5k updates for LMP and GCBC), robustness at 0, 0.1, ..., 0.4 m.
-# --full   the paper-scale experiment: 180 min of play, 100/10/10 demos per task, 3 seeds of every
+# default  about 28 minutes on 2 cores (1653 s at df50419 with 180 min of play and 15k GCBC
+#          updates; 1904 s at 4b05114 with GCBC's products in float32): 360 min of play, 100/10/10
+#          expert demos per task, 22.5k updates for LMP and GCBC, 5k for Multitask BC, up to 2.5k per
+#          BC task (a task stops once all 10 of its validation instances succeed), each model kept at
+#          its best closed-loop validation success (val split; every 5k updates for LMP and GCBC),
+#          robustness at 0, 0.1, ..., 0.4 m.
+# --full   the paper-scale experiment: 360 min of play, 100/10/10 demos per task, 3 seeds of every
 #          method, robustness at 0, 0.05, ..., 0.4 m (4 methods: seed 1), and the data ablation
-#          (30/60/90/180 min).
+#          (30/60/90/180/360 min).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # A signal stops every job this script started: the training lanes (each forwards TERM to its
@@ -42,7 +43,7 @@ while [ $# -gt 0 ]; do
     --full) full=1 ;;
     --out) out="$2"; shift ;;
     --threads) threads="$2"; shift ;;
-    -h|--help) sed -n '2,20p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,21p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "main_job.sh: error: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift
@@ -50,13 +51,13 @@ done
 B=build
 if [ $full -eq 1 ]; then
   out=${out:-runs/full}
-  play_min=${PG_PLAY_MINUTES:-180}; demos=${PG_DEMOS:-100}; val=10; test=10
-  steps_lmp=${PG_STEPS_LMP:-22500}; steps_gcbc=${PG_STEPS_GCBC:-15000}; steps_bc=${PG_STEPS_BC:-2500}; steps_mtbc=${PG_STEPS_MTBC:-5000}
-  seeds="1 2 3"; levels="0 0.05 0.1 0.15 0.2 0.25 0.3 0.35 0.4"; ablation="30 60 90 180"
+  play_min=${PG_PLAY_MINUTES:-360}; demos=${PG_DEMOS:-100}; val=10; test=10
+  steps_lmp=${PG_STEPS_LMP:-22500}; steps_gcbc=${PG_STEPS_GCBC:-22500}; steps_bc=${PG_STEPS_BC:-2500}; steps_mtbc=${PG_STEPS_MTBC:-5000}
+  seeds="1 2 3"; levels="0 0.05 0.1 0.15 0.2 0.25 0.3 0.35 0.4"; ablation="30 60 90 180 360"
 else
   out=${out:-runs/main}
-  play_min=${PG_PLAY_MINUTES:-180}; demos=${PG_DEMOS:-100}; val=10; test=10
-  steps_lmp=${PG_STEPS_LMP:-22500}; steps_gcbc=${PG_STEPS_GCBC:-15000}; steps_bc=${PG_STEPS_BC:-2500}; steps_mtbc=${PG_STEPS_MTBC:-5000}
+  play_min=${PG_PLAY_MINUTES:-360}; demos=${PG_DEMOS:-100}; val=10; test=10
+  steps_lmp=${PG_STEPS_LMP:-22500}; steps_gcbc=${PG_STEPS_GCBC:-22500}; steps_bc=${PG_STEPS_BC:-2500}; steps_mtbc=${PG_STEPS_MTBC:-5000}
   seeds="1"; levels="0 0.1 0.2 0.3 0.4"; ablation=""
 fi
 # Closed-loop validation during training (pg-train --val-data: the expert set's val split, the
@@ -160,9 +161,9 @@ run_queue() {  # runs the queued trainings, $threads at a time, with a progress 
 }
 models=()
 # The longest trainings first, so that the lanes finish together: with two lanes GCBC (3 x 1024 in
-# bfloat16, about 650 s at df50419) and LMP (about 1150 s) start together, BC (about 500 s) follows
-# GCBC in its lane, and Multitask BC (about 120 s) the first lane to free. The evaluation lists the
-# models as before.
+# bfloat16, 22.5k updates, about 1000 s) and LMP (about 1150 s) start together, BC (bfloat16, about
+# 300 s) follows GCBC in its lane, and Multitask BC (about 120 s) the first lane to free. The
+# evaluation lists the models as before.
 for s in $seeds; do
   enqueue gcbc "$out/play.h5" "$steps_gcbc" "$s" "$out/models/gcbc_s$s"
   enqueue lmp "$out/play.h5" "$steps_lmp" "$s" "$out/models/lmp_s$s"
@@ -190,7 +191,7 @@ if [ -n "$ablation" ]; then
   for m in $ablation; do
     [ "$m" = "$play_min" ] && continue  # the main models are the full-play point
     # Play is collected in independently seeded 10-minute slots: the first M minutes of the
-    # 180-minute set are exactly what --minutes M with the same seed collects.
+    # full set are exactly what --minutes M with the same seed collects.
     done_mark "ablation_play_$m" || { run $B/pg-collect play --minutes "$m" --seed 1 --threads "$threads" --out "$out/ablation/play_$m.h5"; mark_done "ablation_play_$m"; }
     enqueue lmp "$out/ablation/play_$m.h5" "$steps_lmp" 1 "$out/ablation/lmp_$m"
     enqueue gcbc "$out/ablation/play_$m.h5" "$steps_gcbc" 1 "$out/ablation/gcbc_$m"

@@ -84,7 +84,7 @@ TEST_CASE("Configs: round trip, unknown keys, ranges and types fail in one line 
   // bfloat16 products: GCBC only (docs/learning.md, "bfloat16 products").
   CHECK(DefaultConfig(Method::kGcbc).gcbc.bf16 == 2);
   CHECK(DefaultConfig(Method::kLmp).lmp.bf16 == 0);
-  CHECK(DefaultConfig(Method::kBc).bc.bf16 == 0);
+  CHECK(DefaultConfig(Method::kBc).bc.bf16 == 2);
   CHECK(DefaultConfig(Method::kMtbc).mtbc.bf16 == 0);
   CHECK(PaperConfig(Method::kGcbc).gcbc.kappa_low == 64);
   // Every method floors the normaliser's standard deviations at 0.05 (docs/learning.md, "The

@@ -693,7 +693,7 @@ TEST_CASE("fourier: the policy reads 2F sin/cos features of a fixed N(0, scale^2
   CHECK_THROWS_WITH(ValidateConfig(c, "my.json"), Catch::Contains("'fourier'"));
 }
 
-TEST_CASE("bf16: the policy's hidden (1) and output (2) products in bfloat16; gcbc's default 2, lmp's 0; same seed, same bytes") {
+TEST_CASE("bf16: the policy's hidden (1) and output (2) products in bfloat16; gcbc's and bc's default 2, lmp's 0; same seed, same bytes") {
   // LMP's default is float32: an explicit 0 gives its bytes, bfloat16 others, the same on a rerun.
   const std::string off = ModelBytes("bf_off", Method::kLmp, "");
   CHECK(off == ModelBytes("bf_zero", Method::kLmp, ", \"bf16\": 0"));
@@ -704,6 +704,10 @@ TEST_CASE("bf16: the policy's hidden (1) and output (2) products in bfloat16; gc
   const std::string gcbc = ModelBytes("bf_gcbc", Method::kGcbc, "");
   CHECK(gcbc == ModelBytes("bf_gcbc_2", Method::kGcbc, ", \"bf16\": 2"));
   CHECK(gcbc != ModelBytes("bf_gcbc_0", Method::kGcbc, ", \"bf16\": 0"));
+  // BC's default is level 2 as well (since the fourteenth session); Multitask BC's is 0.
+  const std::string bc = ModelBytes("bf_bc", Method::kBc, "");
+  CHECK(bc == ModelBytes("bf_bc_2", Method::kBc, ", \"bf16\": 2"));
+  CHECK(bc != ModelBytes("bf_bc_0", Method::kBc, ", \"bf16\": 0"));
   // The same weights at each level: level 2 is the trained model itself; each level rounds more
   // products, so the three distributions differ, and only by bfloat16's rounding.
   Data& d = Shared();
