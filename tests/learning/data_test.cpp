@@ -81,7 +81,7 @@ TEST_CASE("Configs: round trip, unknown keys, ranges and types fail in one line 
   CHECK(DefaultConfig(Method::kLmp).lmp.policy_hidden == 512);
   CHECK(DefaultConfig(Method::kBc).bc.policy_hidden == 256);
   CHECK(DefaultConfig(Method::kMtbc).mtbc.policy_hidden == 256);
-  // bfloat16 products: GCBC only (docs/learning.md, "bfloat16 products").
+  // bfloat16 products: GCBC and BC (docs/learning.md, "bfloat16 products", "Twice the play").
   CHECK(DefaultConfig(Method::kGcbc).gcbc.bf16 == 2);
   CHECK(DefaultConfig(Method::kLmp).lmp.bf16 == 0);
   CHECK(DefaultConfig(Method::kBc).bc.bf16 == 2);
