@@ -49,15 +49,14 @@ while [ $# -gt 0 ]; do
   shift
 done
 B=build
+# The data and schedules are the same for both; --full adds seeds, robustness levels and the ablation.
+play_min=${PG_PLAY_MINUTES:-360}; demos=${PG_DEMOS:-100}; val=10; test=10
+steps_lmp=${PG_STEPS_LMP:-22500}; steps_gcbc=${PG_STEPS_GCBC:-22500}; steps_bc=${PG_STEPS_BC:-2500}; steps_mtbc=${PG_STEPS_MTBC:-5000}
 if [ $full -eq 1 ]; then
   out=${out:-runs/full}
-  play_min=${PG_PLAY_MINUTES:-360}; demos=${PG_DEMOS:-100}; val=10; test=10
-  steps_lmp=${PG_STEPS_LMP:-22500}; steps_gcbc=${PG_STEPS_GCBC:-22500}; steps_bc=${PG_STEPS_BC:-2500}; steps_mtbc=${PG_STEPS_MTBC:-5000}
   seeds="1 2 3"; levels="0 0.05 0.1 0.15 0.2 0.25 0.3 0.35 0.4"; ablation="30 60 90 180 360"
 else
   out=${out:-runs/main}
-  play_min=${PG_PLAY_MINUTES:-360}; demos=${PG_DEMOS:-100}; val=10; test=10
-  steps_lmp=${PG_STEPS_LMP:-22500}; steps_gcbc=${PG_STEPS_GCBC:-22500}; steps_bc=${PG_STEPS_BC:-2500}; steps_mtbc=${PG_STEPS_MTBC:-5000}
   seeds="1"; levels="0 0.1 0.2 0.3 0.4"; ablation=""
 fi
 # Closed-loop validation during training (pg-train --val-data: the expert set's val split, the
