@@ -45,6 +45,10 @@ int ConvOut(int n, int k, int s) { return (n - k) / s + 1; }
 torch::Tensor LinearBf16(const torch::Tensor& x, const torch::Tensor& w, const torch::Tensor& b) {
   return torch::matmul(x.to(torch::kBFloat16), w.to(torch::kBFloat16).t()) + b.to(torch::kBFloat16);
 }
+// The same with W and b already in bfloat16 (NetImpl::MakeBf16Weights): the same arithmetic.
+torch::Tensor LinearBf16Frozen(const torch::Tensor& x, const torch::Tensor& wb, const torch::Tensor& bb) {
+  return torch::matmul(x.to(torch::kBFloat16), wb.t()) + bb;
+}
 }  // namespace
 
 NetImpl::NetImpl(const NetSpec& spec) : spec_(spec) {
@@ -217,7 +221,24 @@ torch::Tensor NetImpl::PolicyInput(const torch::Tensor& feats, const torch::Tens
   return torch::cat(parts, -1);
 }
 
-Modl NetImpl::Policy(const torch::Tensor& input, const torch::Tensor& h, torch::Tensor* h_out) {
+std::shared_ptr<const NetImpl::Bf16Weights> NetImpl::MakeBf16Weights() {
+  const int bf16 = spec_.config.common().bf16;
+  if (!policy_mlp || bf16 <= 0) return nullptr;
+  if (torch::GradMode::is_enabled()) Fail("policy", "MakeBf16Weights: call it under no-grad or inference mode");
+  auto f = std::make_shared<Bf16Weights>();
+  for (size_t i = 0; i < policy_mlp->size(); ++i) {
+    auto* l = policy_mlp[i]->as<torch::nn::Linear>();
+    const bool round = i > 0;  // the input layer stays float32
+    f->w.push_back(round ? l->weight.to(torch::kBFloat16) : torch::Tensor());
+    f->b.push_back(round ? l->bias.to(torch::kBFloat16) : torch::Tensor());
+  }
+  f->w.push_back(bf16 > 1 ? policy_out->weight.to(torch::kBFloat16) : torch::Tensor());
+  f->b.push_back(bf16 > 1 ? policy_out->bias.to(torch::kBFloat16) : torch::Tensor());
+  return f;
+}
+
+Modl NetImpl::Policy(const torch::Tensor& input, const torch::Tensor& h, torch::Tensor* h_out, const Bf16Weights* frozen) {
+  if (frozen && torch::GradMode::is_enabled()) Fail("policy", "frozen bfloat16 weights are for inference only");
   torch::Tensor hidden;
   if (policy_mlp) {
     hidden = input;
@@ -229,10 +250,17 @@ Modl NetImpl::Policy(const torch::Tensor& input, const torch::Tensor& h, torch::
     for (size_t i = 0; i < policy_mlp->size(); ++i) {
       auto* l = policy_mlp[i]->as<torch::nn::Linear>();
       // bf16: the hidden-to-hidden products in bfloat16 (config.h); the input layer in float32.
-      hidden = torch::relu(bf16 > 0 && i > 0 ? LinearBf16(hidden, l->weight, l->bias) : l->forward(hidden));
+      if (bf16 > 0 && i > 0)
+        hidden = torch::relu(frozen ? LinearBf16Frozen(hidden, frozen->w[i], frozen->b[i]) : LinearBf16(hidden, l->weight, l->bias));
+      else
+        hidden = torch::relu(l->forward(hidden));
     }
     if (h_out) *h_out = torch::Tensor();
-    if (bf16 > 1) return SplitModl(LinearBf16(hidden, policy_out->weight, policy_out->bias).to(torch::kFloat32));
+    if (bf16 > 1) {
+      const size_t o = policy_mlp->size();
+      return SplitModl((frozen ? LinearBf16Frozen(hidden, frozen->w[o], frozen->b[o])
+                               : LinearBf16(hidden, policy_out->weight, policy_out->bias)).to(torch::kFloat32));
+    }
     if (bf16 > 0) hidden = hidden.to(torch::kFloat32);
   } else {
     auto r = h.defined() ? policy_rnn->forward(input, h) : policy_rnn->forward(input);

@@ -79,8 +79,20 @@ class NetImpl : public torch::nn::Module {
   // [B, T, P] from per-step features and per-window extras (each may be undefined).
   torch::Tensor PolicyInput(const torch::Tensor& feats, const torch::Tensor& goal, const torch::Tensor& z,
                             const torch::Tensor& task);
+  // The bfloat16 copies of the policy's weights that `bf16` > 0 multiplies with (index i = the
+  // MLP's layer i, empty where the layer stays float32; the last entry the output layer's), made
+  // once for inference: a batch-1 step of the 3 x 1024 policy spent about half its time rounding
+  // the same weights again. The same values as the per-product rounding, so the same actions.
+  struct Bf16Weights {
+    std::vector<torch::Tensor> w, b;
+  };
+  // Under no-grad or inference mode; null when the policy has no bfloat16 products. The copies
+  // hold the weights of the moment: make new ones after the weights change.
+  std::shared_ptr<const Bf16Weights> MakeBf16Weights();
   // GRU over the input from hidden state h (undefined = zeros); returns the MODL and sets *h_out.
-  Modl Policy(const torch::Tensor& input, const torch::Tensor& h, torch::Tensor* h_out);
+  // `frozen` (inference only): the bfloat16 weights made by MakeBf16Weights from these weights.
+  Modl Policy(const torch::Tensor& input, const torch::Tensor& h, torch::Tensor* h_out,
+              const Bf16Weights* frozen = nullptr);
   // The policy head's output [..., chunk * 8 * 3K] split into the mixture's parameters.
   Modl SplitModl(torch::Tensor o) const;
 

@@ -66,7 +66,9 @@ class OneOmpThread {
 
 class NetPolicy : public rollout::Policy {
  public:
-  NetPolicy(std::map<int, Net> nets, PolicyOptions opt) : nets_(std::move(nets)), opt_(opt) {}
+  using Frozen = std::map<int, std::shared_ptr<const NetImpl::Bf16Weights>>;
+  NetPolicy(std::map<int, Net> nets, Frozen frozen, PolicyOptions opt)
+      : nets_(std::move(nets)), frozen_(std::move(frozen)), opt_(opt) {}
 
   void Reset(const rollout::Goal& goal, uint64_t seed) override {
     OneOmpThread one;
@@ -85,8 +87,10 @@ class NetPolicy : public rollout::Policy {
       auto it = nets_.find(goal.task);
       if (it == nets_.end()) Fail("policy bc", "no model for task " + std::to_string(goal.task));
       net_ = it->second;
+      frozen_net_ = frozen_.at(goal.task).get();
     } else {
       net_ = nets_.begin()->second;
+      frozen_net_ = frozen_.begin()->second.get();
     }
     if (m == Method::kMtbc) {
       if (goal.task < 0 || goal.task >= kNumTasks) Fail("policy mtbc", "the goal needs a task id (0..17)");
@@ -166,7 +170,7 @@ class NetPolicy : public rollout::Policy {
       // order, each step's 8 dimensions as one sample) and executed one per call.
       const torch::Tensor in = net_->PolicyInput(fv, goal_emb_, spec.method() == Method::kLmp ? z_ : torch::Tensor(), task_);
       torch::Tensor h;
-      Modl m = net_->Policy(in, h_, &h);
+      Modl m = net_->Policy(in, h_, &h, frozen_net_);
       h_ = h;
       const torch::Tensor lg = m.logits.reshape({K, kActionDim, -1}), mu = m.means.reshape({K, kActionDim, -1}),
                           ls = m.log_scales.reshape({K, kActionDim, -1});
@@ -256,6 +260,8 @@ class NetPolicy : public rollout::Policy {
 
  private:
   std::map<int, Net> nets_;
+  Frozen frozen_;  // per net: its bfloat16 weights (null without bfloat16 products), shared by the factory's policies
+  const NetImpl::Bf16Weights* frozen_net_ = nullptr;
   // A plan from a diagonal Gaussian (mu, log-variance): its mean with plan_mean, else one sample.
   torch::Tensor DrawPlan(const torch::Tensor& mu, const torch::Tensor& lv) {
     if (opt_.plan_mean) return mu;
@@ -281,11 +287,17 @@ class NetPolicy : public rollout::Policy {
 
 class Factory : public rollout::PolicyFactory {
  public:
-  Factory(std::map<int, Net> nets, PolicyOptions opt) : nets_(std::move(nets)), opt_(opt) {}
-  std::unique_ptr<rollout::Policy> Make() const override { return std::make_unique<NetPolicy>(nets_, opt_); }
+  // The bfloat16 weights are made here, once, from the weights of the moment (a training's
+  // validation makes a new factory each time), and only read by the policies on the workers.
+  Factory(std::map<int, Net> nets, PolicyOptions opt) : nets_(std::move(nets)), opt_(opt) {
+    torch::InferenceMode im;
+    for (auto& [k, n] : nets_) frozen_[k] = n->MakeBf16Weights();
+  }
+  std::unique_ptr<rollout::Policy> Make() const override { return std::make_unique<NetPolicy>(nets_, frozen_, opt_); }
 
  private:
   std::map<int, Net> nets_;
+  NetPolicy::Frozen frozen_;
   PolicyOptions opt_;
 };
 

@@ -732,6 +732,33 @@ TEST_CASE("bf16: the policy's hidden (1) and output (2) products in bfloat16; gc
   };
   const torch::Tensor m0 = means(0), m1 = means(1), m2 = means(2);
   CHECK(torch::equal(m2, net->Policy(in, torch::Tensor(), nullptr).means));
+  // Inference's bfloat16 copies of the weights (made once per policy factory) give the same
+  // distribution, bit for bit; they are refused with gradients on, and absent in float32.
+  {
+    const auto frozen = net->MakeBf16Weights();
+    REQUIRE(frozen != nullptr);
+    const Modl a = net->Policy(in, torch::Tensor(), nullptr), b = net->Policy(in, torch::Tensor(), nullptr, frozen.get());
+    CHECK(torch::equal(a.means, b.means));
+    CHECK(torch::equal(a.log_scales, b.log_scales));
+    CHECK(torch::equal(a.logits, b.logits));
+    // Stale copies are visible: after a weight changes, the frozen output differs from the live one.
+    auto named = net->NamedTensors();
+    torch::Tensor w;
+    for (auto& [k, v] : named)
+      if (k.find("policy_out") != std::string::npos && k.find("weight") != std::string::npos) w = v;
+    REQUIRE(w.defined());
+    const torch::Tensor keep = w.clone();
+    w.mul_(2.0);
+    CHECK(!torch::equal(net->Policy(in, torch::Tensor(), nullptr).means, net->Policy(in, torch::Tensor(), nullptr, frozen.get()).means));
+    w.copy_(keep);
+    NetSpec s0 = net->spec();
+    s0.config.common().bf16 = 0;
+    CHECK(Net(s0)->MakeBf16Weights() == nullptr);
+  }
+  {
+    torch::AutoGradMode on(true);
+    CHECK_THROWS_WITH(net->MakeBf16Weights(), Catch::Contains("no-grad"));
+  }
   CHECK(!torch::equal(m0, m1));
   CHECK(!torch::equal(m1, m2));
   CHECK(torch::allclose(m0, m2, 0.0, 0.05));
