@@ -179,19 +179,12 @@ AnyConfig DefaultConfig(Method m) {
     // 512 units (docs/learning.md, "Width, third seed"). An update costs 3.4 times a 512-unit one;
     // the main job runs GCBC in a lane of its own.
     if (m == Method::kGcbc) c.common().policy_hidden = 1024;
-    // LMP: 3 x 1024 in bfloat16 as well (since the fifteenth session of 2026-12-25), on the 360
-    // minutes of play. On all 10 validation instances per task, seeds 1 / 2: 78.3 / 78.3% against
-    // 72.2 / 73.3 at 3 x 512 in float32 (docs/learning.md, "Width for Play-LMP on twice the play").
-    // On 180 minutes the same policy had scored 70.0 against 76.7 (seed 1): like GCBC's, the wide
-    // policy needs the longer play. An update costs about 1.2 times the 512-unit float32 one.
-    if (m == Method::kLmp) c.common().policy_hidden = 1024;
     // GCBC: the policy's hidden-to-hidden and output products in bfloat16 (bf16 2, since the
     // thirteenth session of 2026-12-24). An update of the 3 x 1024 policy runs 2.3-3.4 times faster
     // (build/benchmarks/learning_bench), and validation success on all 10 instances per task over
-    // three seeds is level with float32's (docs/learning.md, "bfloat16 products"). LMP's 3 x 512
-    // policy scored about 10 points below float32 in bfloat16 (seed 1, 180 minutes); its 3 x 1024
-    // policy (above) is trained in bfloat16.
-    if (m == Method::kGcbc || m == Method::kLmp) c.common().bf16 = 2;
+    // three seeds is level with float32's (docs/learning.md, "bfloat16 products"). LMP keeps
+    // float32: on seed 1 both bfloat16 levels scored about 10 points below it.
+    if (m == Method::kGcbc) c.common().bf16 = 2;
     // GCBC: input noise on the arm only (object_noise 0). Validation success (all 10 instances per
     // task) 69.4 / 73.3% on seeds 1 / 2 against 59.4 / 57.2% with the scene noised as well
     // (docs/learning.md, "The scene's input noise"); LMP did not gain (seed 1: 71.1 against 76.7).

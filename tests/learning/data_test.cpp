@@ -76,15 +76,14 @@ TEST_CASE("Configs: round trip, unknown keys, ranges and types fail in one line 
   CHECK(DefaultConfig(Method::kBc).bc.kappa_high == 2);  // bc: a window is one step and the next
   CHECK(DefaultConfig(Method::kGcbc).gcbc.kappa_low == 16);  // gcbc: shorter windows than lmp (docs/learning.md)
   CHECK(DefaultConfig(Method::kGcbc).gcbc.kappa_high == 96);
-  // GCBC's and LMP's policies are 1024 wide (docs/learning.md); bc and mtbc keep 256.
+  // GCBC's policy is 1024 wide, LMP's 512 (docs/learning.md); bc and mtbc keep 256.
   CHECK(DefaultConfig(Method::kGcbc).gcbc.policy_hidden == 1024);
-  CHECK(DefaultConfig(Method::kLmp).lmp.policy_hidden == 1024);
+  CHECK(DefaultConfig(Method::kLmp).lmp.policy_hidden == 512);
   CHECK(DefaultConfig(Method::kBc).bc.policy_hidden == 256);
   CHECK(DefaultConfig(Method::kMtbc).mtbc.policy_hidden == 256);
-  // bfloat16 products: GCBC, LMP and BC (docs/learning.md, "bfloat16 products", "Twice the play",
-  // "Width for Play-LMP on twice the play").
+  // bfloat16 products: GCBC and BC (docs/learning.md, "bfloat16 products", "Twice the play").
   CHECK(DefaultConfig(Method::kGcbc).gcbc.bf16 == 2);
-  CHECK(DefaultConfig(Method::kLmp).lmp.bf16 == 2);
+  CHECK(DefaultConfig(Method::kLmp).lmp.bf16 == 0);
   CHECK(DefaultConfig(Method::kBc).bc.bf16 == 2);
   CHECK(DefaultConfig(Method::kMtbc).mtbc.bf16 == 0);
   CHECK(PaperConfig(Method::kGcbc).gcbc.kappa_low == 64);

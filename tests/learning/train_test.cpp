@@ -693,14 +693,13 @@ TEST_CASE("fourier: the policy reads 2F sin/cos features of a fixed N(0, scale^2
   CHECK_THROWS_WITH(ValidateConfig(c, "my.json"), Catch::Contains("'fourier'"));
 }
 
-TEST_CASE("bf16: the policy's hidden (1) and output (2) products in bfloat16; gcbc's, lmp's and bc's default 2, mtbc's 0; same seed, same bytes") {
-  // LMP's default is level 2 (since the fifteenth session): an explicit 2 gives its bytes, float32
-  // others, the same on a rerun.
-  const std::string on = ModelBytes("bf_on", Method::kLmp, "");
-  CHECK(on == ModelBytes("bf_two", Method::kLmp, ", \"bf16\": 2"));
-  const std::string off = ModelBytes("bf_off", Method::kLmp, ", \"bf16\": 0");
+TEST_CASE("bf16: the policy's hidden (1) and output (2) products in bfloat16; gcbc's and bc's default 2, lmp's 0; same seed, same bytes") {
+  // LMP's default is float32: an explicit 0 gives its bytes, bfloat16 others, the same on a rerun.
+  const std::string off = ModelBytes("bf_off", Method::kLmp, "");
+  CHECK(off == ModelBytes("bf_zero", Method::kLmp, ", \"bf16\": 0"));
+  const std::string on = ModelBytes("bf_on", Method::kLmp, ", \"bf16\": 2");
   CHECK(on != off);
-  CHECK(off == ModelBytes("bf_off_again", Method::kLmp, ", \"bf16\": 0"));
+  CHECK(on == ModelBytes("bf_on_again", Method::kLmp, ", \"bf16\": 2"));
   // GCBC's default is level 2.
   const std::string gcbc = ModelBytes("bf_gcbc", Method::kGcbc, "");
   CHECK(gcbc == ModelBytes("bf_gcbc_2", Method::kGcbc, ", \"bf16\": 2"));
