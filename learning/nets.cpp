@@ -42,13 +42,12 @@ int ConvOut(int n, int k, int s) { return (n - k) / s + 1; }
 // rounded to bfloat16, then the bias is added and the sum rounded again (the arithmetic of
 // F::linear on a [B, T, in] input). The rounding is differentiable: the gradients reach the
 // float32 weights as float32.
-torch::Tensor LinearBf16(const torch::Tensor& x, const torch::Tensor& w, const torch::Tensor& b) {
-  return torch::matmul(x.to(torch::kBFloat16), w.to(torch::kBFloat16).t()) + b.to(torch::kBFloat16);
-}
-// The same with W and b already in bfloat16 (NetImpl::MakeBf16Weights): the same arithmetic.
-torch::Tensor LinearBf16Frozen(const torch::Tensor& x, const torch::Tensor& wb, const torch::Tensor& bb) {
+// `wb`, `bb`: W and b in bfloat16 (rounded per product in training, once per policy factory in
+// inference: NetImpl::MakeBf16Weights), so both run this one arithmetic.
+torch::Tensor LinearBf16(const torch::Tensor& x, const torch::Tensor& wb, const torch::Tensor& bb) {
   return torch::matmul(x.to(torch::kBFloat16), wb.t()) + bb;
 }
+torch::Tensor Bf16(const torch::Tensor& t) { return t.to(torch::kBFloat16); }
 }  // namespace
 
 NetImpl::NetImpl(const NetSpec& spec) : spec_(spec) {
@@ -229,11 +228,11 @@ std::shared_ptr<const NetImpl::Bf16Weights> NetImpl::MakeBf16Weights() {
   for (size_t i = 0; i < policy_mlp->size(); ++i) {
     auto* l = policy_mlp[i]->as<torch::nn::Linear>();
     const bool round = i > 0;  // the input layer stays float32
-    f->w.push_back(round ? l->weight.to(torch::kBFloat16) : torch::Tensor());
-    f->b.push_back(round ? l->bias.to(torch::kBFloat16) : torch::Tensor());
+    f->w.push_back(round ? Bf16(l->weight) : torch::Tensor());
+    f->b.push_back(round ? Bf16(l->bias) : torch::Tensor());
   }
-  f->w.push_back(bf16 > 1 ? policy_out->weight.to(torch::kBFloat16) : torch::Tensor());
-  f->b.push_back(bf16 > 1 ? policy_out->bias.to(torch::kBFloat16) : torch::Tensor());
+  f->w.push_back(bf16 > 1 ? Bf16(policy_out->weight) : torch::Tensor());
+  f->b.push_back(bf16 > 1 ? Bf16(policy_out->bias) : torch::Tensor());
   return f;
 }
 
@@ -251,15 +250,15 @@ Modl NetImpl::Policy(const torch::Tensor& input, const torch::Tensor& h, torch::
       auto* l = policy_mlp[i]->as<torch::nn::Linear>();
       // bf16: the hidden-to-hidden products in bfloat16 (config.h); the input layer in float32.
       if (bf16 > 0 && i > 0)
-        hidden = torch::relu(frozen ? LinearBf16Frozen(hidden, frozen->w[i], frozen->b[i]) : LinearBf16(hidden, l->weight, l->bias));
+        hidden = torch::relu(frozen ? LinearBf16(hidden, frozen->w[i], frozen->b[i]) : LinearBf16(hidden, Bf16(l->weight), Bf16(l->bias)));
       else
         hidden = torch::relu(l->forward(hidden));
     }
     if (h_out) *h_out = torch::Tensor();
     if (bf16 > 1) {
       const size_t o = policy_mlp->size();
-      return SplitModl((frozen ? LinearBf16Frozen(hidden, frozen->w[o], frozen->b[o])
-                               : LinearBf16(hidden, policy_out->weight, policy_out->bias)).to(torch::kFloat32));
+      return SplitModl((frozen ? LinearBf16(hidden, frozen->w[o], frozen->b[o])
+                               : LinearBf16(hidden, Bf16(policy_out->weight), Bf16(policy_out->bias))).to(torch::kFloat32));
     }
     if (bf16 > 0) hidden = hidden.to(torch::kFloat32);
   } else {
