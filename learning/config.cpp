@@ -144,6 +144,7 @@ std::vector<Field> Fields(AnyConfig& c) {
     f.push_back({"beta", nullptr, &l.beta, 0.0, 1.0});
     f.push_back({"prior_noise", nullptr, &l.prior_noise, 0.0, 10.0});
     f.push_back({"policy_goal", &l.policy_goal, nullptr, 0, 2});
+    f.push_back({"plan_span", &l.plan_span, nullptr, 0, 100000});
   }
   return f;
 }
@@ -274,6 +275,8 @@ void ValidateConfig(const AnyConfig& config, const std::string& where) {
       Fail(where, "key 'policy_goal': not with goal_delta 1 (set goal_delta to 0)");
     if (c.lmp.policy_goal == 1 && !k.goal_proprio)
       Fail(where, "key 'policy_goal': 1 drops the goal's proprioception, which goal_proprio 0 already drops (use 2)");
+    if (c.lmp.plan_span > 0 && k.policy_frames == 0)
+      Fail(where, "key 'plan_span': the policy trains on every step of the window (policy_frames 0); set policy_frames >= 1");
     if (c.lmp.recog_frames > k.kappa_low)
       Fail(where, "key 'recog_frames': " + std::to_string(c.lmp.recog_frames) + " is more than kappa_low " +
                       std::to_string(k.kappa_low));

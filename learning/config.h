@@ -271,6 +271,12 @@ struct LmpConfig : CommonConfig {
   // arm's pose and fingers at the window's end), so the arm's destination reaches the policy only
   // through the plan; 0 = no goal at all, pi(a | s, z): the plan must carry all of the intent.
   int policy_goal = 2;
+  // plan_span = N > 0: the policy's steps (policy_frames of them) are drawn among the first N steps
+  // of the window instead of anywhere before the goal. In closed loop a plan drawn at a state serves
+  // the replan_every steps after it (32 by default), while a window's plan is recognised from its
+  // start and, with N = 0, explains steps up to kappa_high - 1 after it: with N = replan_every the
+  // policy learns to act on a plan only as far into it as inference will. 0 = off (the paper's).
+  int plan_span = 0;
 };
 struct GcbcConfig : CommonConfig {};
 struct BcConfig : CommonConfig {};

@@ -208,6 +208,17 @@ TEST_CASE("approach_keep: 1 is the default's bytes, below 1 other weights; a ban
   CHECK_THROWS_WITH(ValidateConfig(c, "my.json"), Catch::StartsWith("my.json: key 'approach_hi'"));
 }
 
+TEST_CASE("plan_span: LMP's policy steps from the window's first N; N >= kappa_high - 1 is the default's bytes") {
+  // The tiny config's windows are kappa in [8, 16]: a span of 15 or more caps nothing.
+  const std::string off = ModelBytes("span_off", Method::kLmp, "");
+  CHECK(off == ModelBytes("span_wide", Method::kLmp, ", \"plan_span\": 15"));
+  CHECK(off != ModelBytes("span_3", Method::kLmp, ", \"plan_span\": 3"));
+  CHECK_THROWS_WITH(ParseConfig(Method::kLmp, R"({"plan_span": 32, "policy_mlp": 0, "policy_frames": 0, "bf16": 0})", "c.json"),
+                    Catch::StartsWith("c.json: key 'plan_span'"));
+  // A key of the plan: the other methods do not have it.
+  CHECK_THROWS_WITH(ParseConfig(Method::kGcbc, R"({"plan_span": 32})", "c.json"), Catch::Contains("plan_span"));
+}
+
 TEST_CASE("relative_observed: relative labels are offsets from the noised pose the policy reads; off, from the recorded one") {
   const TrainData td = LoadTrainData(Shared().play, Method::kGcbc, ObsKind::kState);
   auto spec_with = [&](int observed) {
