@@ -16,7 +16,7 @@ shift
 B=build
 dev=${DEV_SET:-runs/dev40.h5}
 for m in "$@"; do
-  [ -f "$m/model.pt" ] || { echo "dev_eval.sh: error: $m: no model.pt (a pg-train --out directory?)" >&2; exit 2; }
+  [ -f "$m/config.json" ] || { echo "dev_eval.sh: error: $m: no config.json (not a pg-train --out directory)" >&2; exit 2; }
 done
 if [ ! -f "$dev" ]; then
   mkdir -p "$(dirname "$dev")"
