@@ -246,20 +246,18 @@ Modl NetImpl::Policy(const torch::Tensor& input, const torch::Tensor& h, torch::
       hidden = torch::cat({input, torch::sin(p), torch::cos(p)}, -1);
     }
     const int bf16 = spec_.config.common().bf16;
+    // Layer i (the output layer is i = the MLP's size) in bfloat16: with the frozen copies, or
+    // rounding the live weights for this product.
+    auto linear_bf16 = [&](size_t i, const torch::nn::LinearImpl& l) {
+      return frozen ? LinearBf16(hidden, frozen->w[i], frozen->b[i]) : LinearBf16(hidden, Bf16(l.weight), Bf16(l.bias));
+    };
     for (size_t i = 0; i < policy_mlp->size(); ++i) {
       auto* l = policy_mlp[i]->as<torch::nn::Linear>();
       // bf16: the hidden-to-hidden products in bfloat16 (config.h); the input layer in float32.
-      if (bf16 > 0 && i > 0)
-        hidden = torch::relu(frozen ? LinearBf16(hidden, frozen->w[i], frozen->b[i]) : LinearBf16(hidden, Bf16(l->weight), Bf16(l->bias)));
-      else
-        hidden = torch::relu(l->forward(hidden));
+      hidden = torch::relu(bf16 > 0 && i > 0 ? linear_bf16(i, *l) : l->forward(hidden));
     }
     if (h_out) *h_out = torch::Tensor();
-    if (bf16 > 1) {
-      const size_t o = policy_mlp->size();
-      return SplitModl((frozen ? LinearBf16(hidden, frozen->w[o], frozen->b[o])
-                               : LinearBf16(hidden, Bf16(policy_out->weight), Bf16(policy_out->bias))).to(torch::kFloat32));
-    }
+    if (bf16 > 1) return SplitModl(linear_bf16(policy_mlp->size(), *policy_out).to(torch::kFloat32));
     if (bf16 > 0) hidden = hidden.to(torch::kFloat32);
   } else {
     auto r = h.defined() ? policy_rnn->forward(input, h) : policy_rnn->forward(input);

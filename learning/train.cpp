@@ -10,7 +10,6 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <limits>
 #include <map>
 #include <fstream>
 #include <sstream>
@@ -53,10 +52,13 @@ Drawn Draw(const std::vector<EpisodeData>& eps, const WindowSampler& ws, Rng& rn
            const EventEnds* ev = nullptr, const ObjectSwapIndex* swap = nullptr) {
   const CommonConfig& c = spec.config.common();
   const int kappa = ws.DrawKappa(rng);
-  // The steps a policy step is drawn among: every one before the goal, or (lmp, plan_span > 0)
-  // only the first plan_span of the window.
-  const int span_cap = spec.method() == Method::kLmp && spec.config.lmp.plan_span > 0 ? spec.config.lmp.plan_span
-                                                                                      : std::numeric_limits<int>::max();
+  // A policy step of a window of `length` steps: any before the goal, or (lmp, plan_span > 0) one
+  // of the window's first plan_span.
+  const int span = spec.method() == Method::kLmp ? spec.config.lmp.plan_span : 0;
+  auto policy_step = [&](int length) {
+    const int n = span > 0 ? std::min(length - 1, span) : length - 1;
+    return static_cast<int>(rng.Below(static_cast<uint64_t>(n)));
+  };
   std::vector<Window> w(static_cast<size_t>(c.batch));
   std::vector<std::vector<int>> po(w.size());
   for (size_t i = 0; i < w.size(); ++i) {
@@ -72,7 +74,7 @@ Drawn Draw(const std::vector<EpisodeData>& eps, const WindowSampler& ws, Rng& rn
         w[i] = Window{static_cast<int>(ep), t, static_cast<int>(g - t + 1)};
         po[i].clear();
         for (int j = 0; j < std::max(1, c.policy_frames); ++j)
-          po[i].push_back(static_cast<int>(rng.Below(static_cast<uint64_t>(std::min(w[i].length - 1, span_cap)))));
+          po[i].push_back(policy_step(w[i].length));
         continue;
       }
     }
@@ -83,8 +85,7 @@ Drawn Draw(const std::vector<EpisodeData>& eps, const WindowSampler& ws, Rng& rn
       if (c.policy_frames == 0) {
         for (int t = 0; t + 1 < kappa; ++t) po[i].push_back(t);
       } else {
-        for (int j = 0; j < c.policy_frames; ++j)
-          po[i].push_back(static_cast<int>(rng.Below(static_cast<uint64_t>(std::min(kappa - 1, span_cap)))));
+        for (int j = 0; j < c.policy_frames; ++j) po[i].push_back(policy_step(kappa));
       }
       const EpisodeData& e = eps[static_cast<size_t>(w[i].episode)];
       const int64_t g = w[i].start + w[i].length - 1;  // the goal step
