@@ -145,6 +145,7 @@ std::vector<Field> Fields(AnyConfig& c) {
     f.push_back({"prior_noise", nullptr, &l.prior_noise, 0.0, 10.0});
     f.push_back({"policy_goal", &l.policy_goal, nullptr, 0, 2});
     f.push_back({"plan_span", &l.plan_span, nullptr, 0, 100000});
+    f.push_back({"prior_share", nullptr, &l.prior_share, 0.0, 1.0});
   }
   return f;
 }

@@ -277,6 +277,13 @@ struct LmpConfig : CommonConfig {
   // start and, with N = 0, explains steps up to kappa_high - 1 after it: with N = replan_every the
   // policy learns to act on a plan only as far into it as inference will. 0 = off (the paper's).
   int plan_span = 0;
+  // prior_share = p > 0: the first round(p * batch) samples of every batch give the policy a plan
+  // drawn from the proposal p(z | s_0, s_g) (reparameterised, so the policy's loss trains the
+  // proposal too) instead of plan recognition's q(z | window); the KL term is over every sample.
+  // In closed loop the policy only ever reads the proposal's plans, which with beta 0.01 it never
+  // saw in training: a recognised plan can carry what the proposal cannot know (KL 2-12 nats).
+  // 0 = off (the paper's): the same bytes as before.
+  double prior_share = 0.0;
 };
 struct GcbcConfig : CommonConfig {};
 struct BcConfig : CommonConfig {};

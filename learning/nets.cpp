@@ -301,6 +301,12 @@ Losses NetImpl::Loss(const Batch& b, const torch::Tensor& eps) {
     if (b.start_noise.defined()) start = start + b.start_noise.slice(-1, 0, start.size(-1));
     Propose(start.select(1, 0), goal, &mp, &lp);
     z = mq + torch::exp(0.5 * lq) * eps;
+    const int64_t np = std::llround(spec_.config.lmp.prior_share * static_cast<double>(z.size(0)));
+    if (np > 0) {
+      // The first np samples act on the proposal's plan (the same noise draw, its mean and scale).
+      const torch::Tensor zp = mp.slice(0, 0, np) + torch::exp(0.5 * lp.slice(0, 0, np)) * eps.slice(0, 0, np);
+      z = torch::cat({zp, z.slice(0, np)}, 0);
+    }
     L.kl = GaussianKl(mq, lq, mp, lp).mean();
   }
   if (spec_.method() == Method::kMtbc) task = b.task;

@@ -219,6 +219,33 @@ TEST_CASE("plan_span: LMP's policy steps from the window's first N; N >= kappa_h
   CHECK_THROWS_WITH(ParseConfig(Method::kGcbc, R"({"plan_span": 32})", "c.json"), Catch::Contains("plan_span"));
 }
 
+TEST_CASE("prior_share: a share of LMP's samples acts on the proposal's plan, and its loss trains the proposal") {
+  // The proposal's weights after 30 updates with the KL weight 0: without the share nothing trains it.
+  auto proposal = [](const std::string& name, const std::string& extra) {
+    Net net = LoadNet(TrainExtra(Shared(), name, Method::kLmp, ", \"beta\": 0.0" + extra, 30));
+    std::vector<torch::Tensor> w;
+    for (const auto& [key, t] : net->NamedTensors())
+      if (key.rfind("prior.", 0) == 0) w.push_back(t.clone());
+    REQUIRE(!w.empty());
+    return w;
+  };
+  auto same = [](const std::vector<torch::Tensor>& a, const std::vector<torch::Tensor>& b) {
+    if (a.size() != b.size()) return false;
+    for (size_t i = 0; i < a.size(); ++i)
+      if (!torch::equal(a[i], b[i])) return false;
+    return true;
+  };
+  const auto off = proposal("share_off", "");
+  CHECK(same(off, proposal("share_off_span", ", \"plan_span\": 3")));  // other draws, still untrained
+  CHECK(!same(off, proposal("share_half", ", \"prior_share\": 0.5")));
+  // 0 is the default's bytes; a share changes the model.
+  const std::string bytes = ModelBytes("share_default", Method::kLmp, "");
+  CHECK(bytes == ModelBytes("share_zero", Method::kLmp, ", \"prior_share\": 0.0"));
+  CHECK(bytes != ModelBytes("share_quarter", Method::kLmp, ", \"prior_share\": 0.25"));
+  CHECK_THROWS_WITH(ParseConfig(Method::kLmp, R"({"prior_share": 1.5})", "c.json"), Catch::StartsWith("c.json: key 'prior_share'"));
+  CHECK_THROWS_WITH(ParseConfig(Method::kGcbc, R"({"prior_share": 0.5})", "c.json"), Catch::Contains("prior_share"));
+}
+
 TEST_CASE("relative_observed: relative labels are offsets from the noised pose the policy reads; off, from the recorded one") {
   const TrainData td = LoadTrainData(Shared().play, Method::kGcbc, ObsKind::kState);
   auto spec_with = [&](int observed) {
