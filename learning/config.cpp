@@ -163,34 +163,22 @@ AnyConfig DefaultConfig(Method m) {
   AnyConfig c;
   c.method = m;
   if (UsesPlay(m)) {
-    // LMP: windows of 2.1-5.3 s, goals as far ahead as the evaluation's (a demo's end, 3.3 s on
-    // average). GCBC: shorter, more varied windows of 0.5-3.2 s. Chosen on the validation split
-    // with the MLP learner (docs/learning.md): GCBC 26.7% with [16, 96] against 14.4% with
-    // [64, 160] at 10k updates side by side (and 26.7 / 26.1% at 10k in two more [16, 96] runs on
-    // the same data, with ema / static_keep); LMP did not gain from the shorter windows (29.4% at
-    // 10k, against the best 33.9 / 32.2% of 15k / 30k schedules with [64, 160]).
-    c.common().kappa_low = m == Method::kGcbc ? 16 : 64;
-    c.common().kappa_high = m == Method::kGcbc ? 96 : 160;
-    // A policy of 3 x 512 (not 256): on play like the experts' (the collection default) and on
-    // their chained plans, Play-GCBC 512 x 20-30k reached 51-58% on the validation split against
-    // 43% with 256 units at 30k (docs/learning.md, "Scale on the chained plans"). bc and mtbc keep
-    // 256, the size their figures were measured with.
-    c.common().policy_hidden = 512;
-    // GCBC: 3 x 1024 (since the twelfth session of 2026-12-24). On all 10 validation instances per
-    // task, three seeds: 76.1 / 71.7 / 73.9%, mean 73.9, against 69.4 / 73.3 / 63.3, mean 68.7, at
-    // 512 units (docs/learning.md, "Width, third seed"). An update costs 3.4 times a 512-unit one;
-    // the main job runs GCBC in a lane of its own.
-    if (m == Method::kGcbc) c.common().policy_hidden = 1024;
-    // GCBC: the policy's hidden-to-hidden and output products in bfloat16 (bf16 2, since the
-    // thirteenth session of 2026-12-24). An update of the 3 x 1024 policy runs 2.3-3.4 times faster
-    // (build/benchmarks/learning_bench), and validation success on all 10 instances per task over
-    // three seeds is level with float32's (docs/learning.md, "bfloat16 products"). LMP keeps
-    // float32: on seed 1 both bfloat16 levels scored about 10 points below it.
-    if (m == Method::kGcbc) c.common().bf16 = 2;
-    // GCBC: input noise on the arm only (object_noise 0). Validation success (all 10 instances per
-    // task) 69.4 / 73.3% on seeds 1 / 2 against 59.4 / 57.2% with the scene noised as well
-    // (docs/learning.md, "The scene's input noise"); LMP did not gain (seed 1: 71.1 against 76.7).
-    if (m == Method::kGcbc) c.common().object_noise = 0.0;
+    // Both play methods: windows of 0.5-3.2 s (kappa [16, 96]), a policy of 3 x 1024 with its
+    // hidden-to-hidden and output products in bfloat16 (bf16 2), input noise on the arm only
+    // (object_noise 0). GCBC since the twelfth / thirteenth sessions of 2026-12-24 and `01929b0`
+    // (docs/learning.md, "Width, third seed", "bfloat16 products", "The scene's input noise"):
+    // 3 x 1024 scored 73.9% over three seeds on the validation split against 68.7 at 512 units,
+    // bfloat16 level with float32 at 2.3-3.4 times the update rate, the arm-only noise 69.4 / 73.3
+    // against 59.4 / 57.2. LMP since the seventeenth session of 2026-12-25 (docs/learning.md, "The
+    // proposal's plans in training"): on the 720-rollout dev set 73.9 / 72.1 / 80.7 / 73.2% on
+    // seeds 1-4 (mean 75.0) against 73.2 / 69.4 / 68.2 (mean 70.3) with its earlier 3 x 512
+    // float32 policy, kappa [64, 160] and the scene noised; its update costs about 1.2 times the
+    // earlier one (the shorter windows pay for most of the width).
+    c.common().kappa_low = 16;
+    c.common().kappa_high = 96;
+    c.common().policy_hidden = 1024;
+    c.common().bf16 = 2;
+    c.common().object_noise = 0.0;
   } else {
     // No goal: a window of 2 is a uniformly drawn step (and the one after it).
     c.common().kappa_low = 2;
@@ -218,7 +206,7 @@ AnyConfig PaperConfig(Method m) {
   k.cosine = 0;
   k.bf16 = 0;  // the paper's recurrent policy, in float32
   if (!UsesPlay(m)) k.kappa_low = 32, k.kappa_high = 64;
-  if (m == Method::kGcbc) k.kappa_low = 64, k.kappa_high = 160;  // the recurrent learner's windows
+  if (UsesPlay(m)) k.kappa_low = 64, k.kappa_high = 160;  // the recurrent learner's windows
   if (m == Method::kLmp) {
     c.lmp.encoder_hidden = 2048;
     c.lmp.encoder_mlp = 0;

@@ -64,6 +64,21 @@ class OneOmpThread {
   int prev_;
 };
 
+// Torch's first parallel operation on a thread (making the bfloat16 weights is one) sets that
+// thread's OpenMP count to torch's own: a factory made on a caller's thread restores its setting.
+class KeepOmpThreads {
+ public:
+  KeepOmpThreads() : prev_(omp_get_max_threads()) {}
+  ~KeepOmpThreads() {
+    if (omp_get_max_threads() != prev_) omp_set_num_threads(prev_);
+  }
+  KeepOmpThreads(const KeepOmpThreads&) = delete;
+  KeepOmpThreads& operator=(const KeepOmpThreads&) = delete;
+
+ private:
+  int prev_;
+};
+
 class NetPolicy : public rollout::Policy {
  public:
   using Frozen = std::map<int, std::shared_ptr<const NetImpl::Bf16Weights>>;
@@ -290,6 +305,7 @@ class Factory : public rollout::PolicyFactory {
   // The bfloat16 weights are made here, once, from the weights of the moment (a training's
   // validation makes a new factory each time), and only read by the policies on the workers.
   Factory(std::map<int, Net> nets, PolicyOptions opt) : nets_(std::move(nets)), opt_(opt) {
+    KeepOmpThreads keep;
     torch::InferenceMode im;
     for (auto& [k, n] : nets_) frozen_[k] = n->MakeBf16Weights();
   }

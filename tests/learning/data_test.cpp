@@ -72,27 +72,28 @@ TEST_CASE("Configs: round trip, unknown keys, ranges and types fail in one line 
   const AnyConfig c = ParseConfig(Method::kLmp, R"({"beta": 0.05, "kappa_low": 20})", "c.json");
   CHECK(c.lmp.beta == 0.05);
   CHECK(c.lmp.kappa_low == 20);
-  CHECK(c.lmp.kappa_high == 160);  // keys left out keep the method's default (lmp: [64, 160])
+  CHECK(c.lmp.kappa_high == 96);  // keys left out keep the method's default (lmp: [16, 96])
   CHECK(DefaultConfig(Method::kBc).bc.kappa_high == 2);  // bc: a window is one step and the next
-  CHECK(DefaultConfig(Method::kGcbc).gcbc.kappa_low == 16);  // gcbc: shorter windows than lmp (docs/learning.md)
-  CHECK(DefaultConfig(Method::kGcbc).gcbc.kappa_high == 96);
-  // GCBC's policy is 1024 wide, LMP's 512 (docs/learning.md); bc and mtbc keep 256.
-  CHECK(DefaultConfig(Method::kGcbc).gcbc.policy_hidden == 1024);
-  CHECK(DefaultConfig(Method::kLmp).lmp.policy_hidden == 512);
+  // The play methods share windows, width, bfloat16 and noise since the seventeenth session (docs/learning.md).
+  for (Method m : {Method::kLmp, Method::kGcbc}) {
+    CHECK(DefaultConfig(m).common().kappa_low == 16);
+    CHECK(DefaultConfig(m).common().kappa_high == 96);
+    CHECK(DefaultConfig(m).common().policy_hidden == 1024);
+    CHECK(DefaultConfig(m).common().bf16 == 2);
+    CHECK(DefaultConfig(m).common().object_noise == 0.0);
+    CHECK(PaperConfig(m).common().kappa_low == 64);
+  }
+  // bc and mtbc keep 256 units.
   CHECK(DefaultConfig(Method::kBc).bc.policy_hidden == 256);
   CHECK(DefaultConfig(Method::kMtbc).mtbc.policy_hidden == 256);
-  // bfloat16 products: GCBC and BC (docs/learning.md, "bfloat16 products", "Twice the play").
-  CHECK(DefaultConfig(Method::kGcbc).gcbc.bf16 == 2);
-  CHECK(DefaultConfig(Method::kLmp).lmp.bf16 == 0);
+  // bfloat16 products: the play methods and BC (docs/learning.md, "bfloat16 products", "Twice the play").
   CHECK(DefaultConfig(Method::kBc).bc.bf16 == 2);
   CHECK(DefaultConfig(Method::kMtbc).mtbc.bf16 == 0);
-  CHECK(PaperConfig(Method::kGcbc).gcbc.kappa_low == 64);
   // Every method floors the normaliser's standard deviations at 0.05 (docs/learning.md, "The
   // normaliser's floor"): 0.01 let near-constant columns of one task's demos blow up in closed loop.
   for (Method m : {Method::kLmp, Method::kGcbc, Method::kBc, Method::kMtbc}) CHECK(DefaultConfig(m).common().std_floor == 0.05);
-  // GCBC's input noise is on the arm only ("The scene's input noise"); the others noise the scene too.
-  for (Method m : {Method::kLmp, Method::kBc, Method::kMtbc}) CHECK(DefaultConfig(m).common().object_noise == 1.0);
-  CHECK(DefaultConfig(Method::kGcbc).common().object_noise == 0.0);
+  // The play methods' input noise is on the arm only ("The scene's input noise"); BC and Multitask BC noise the scene too.
+  for (Method m : {Method::kBc, Method::kMtbc}) CHECK(DefaultConfig(m).common().object_noise == 1.0);
   auto err = [](Method m, const std::string& text) {
     try {
       ParseConfig(m, text, "bad.json");

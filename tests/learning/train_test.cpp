@@ -1061,7 +1061,7 @@ TEST_CASE("block_pos_noise scales the block position's input noise only (-1 = ob
   const CommonConfig& k = DefaultConfig(Method::kLmp).common();
   const int F = FeatureDim(k), arm = ProprioDim(k);
   auto draw = [&](double block_pos_noise, uint64_t* next) {
-    return NoiseWith(Method::kLmp, [&](CommonConfig& c) { c.block_pos_noise = block_pos_noise; }, 9, next);
+    return NoiseWith(Method::kLmp, [&](CommonConfig& c) { c.object_noise = 1.0, c.block_pos_noise = block_pos_noise; }, 9, next);
   };
   uint64_t nd = 0, n0 = 0, n2 = 0;
   const torch::Tensor def = draw(-1.0, &nd), zero = draw(0.0, &n0), twice = draw(2.0, &n2);
@@ -1071,7 +1071,7 @@ TEST_CASE("block_pos_noise scales the block position's input noise only (-1 = ob
   bool block_noisy = false;
   for (int64_t i = 0; i < def.size(0); ++i)
     for (int k = 0; k < F; ++k) {
-      if (k >= arm && k < arm + 3) {  // the block's position (object_noise 1 by default for lmp)
+      if (k >= arm && k < arm + 3) {  // the block's position (object_noise 1 here)
         block_noisy = block_noisy || a[i][k] != 0.0f;
         CHECK(b[i][k] == 0.0f);
         CHECK(c[i][k] == Approx(2.0 * a[i][k]).margin(1e-6));
@@ -1114,6 +1114,7 @@ TEST_CASE("rot_features 3: the relative features' input noise is the block's min
 TEST_CASE("noise_prob: a share of the samples gets the input noise, the rest stay clean") {
   NetSpec spec;
   spec.config = DefaultConfig(Method::kLmp);
+  spec.config.common().object_noise = 1.0;  // every continuous feature noised (the play default is the arm only)
   spec.obs = ObsKind::kState;
   const int F = FeatureDim(spec.config.common());
   auto rows = [&](double p) {
