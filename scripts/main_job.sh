@@ -10,7 +10,7 @@
 #
 #   scripts/main_job.sh [--full] [--out DIR] [--threads N]
 #
-# default  about 28 minutes on 2 cores (1647 s at 74ed49c; 1653 s at df50419 with 180 min of play and 15k GCBC
+# default  22-28 minutes on 2 cores (1305 s at 728d4aa on a faster machine; 1647 s at 74ed49c; 1653 s at df50419 with 180 min of play and 15k GCBC
 #          updates; 1904 s at 4b05114 with GCBC's products in float32): 360 min of play, 100/10/10
 #          expert demos per task, 22.5k updates for LMP and GCBC, 5k for Multitask BC, up to 2.5k per
 #          BC task (a task stops once all 10 of its validation instances succeed), each model kept at
