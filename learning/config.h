@@ -25,7 +25,7 @@ bool UsesPlay(Method m);
 // Keys shared by every method. Defaults are the "default size" (docs/learning.md: why).
 struct CommonConfig {
   // Windows: kappa ~ U[kappa_low, kappa_high] steps, one kappa per batch, never across an episode.
-  // (DefaultConfig gives lmp and gcbc [64, 160]; bc and mtbc keep these.)
+  // (DefaultConfig gives lmp and gcbc [16, 96], bc and mtbc 2: one step and the next.)
   int kappa_low = 32;
   int kappa_high = 64;
   // Optimisation (Adam).
