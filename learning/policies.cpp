@@ -46,6 +46,8 @@ torch::Tensor ObsFeatures(Net& net, const rollout::Observation& o) {
 // beside two trainings on two cores a 1024-unit GCBC's evaluation ran 11 times slower (155 s
 // against 13.6 s for 20 rollouts). A policy's step therefore runs on one OpenMP thread, and the
 // calling thread's setting is restored after it (pg-train validates on its training thread).
+// Restored whatever happened inside: torch's first parallel operation on a thread (making the
+// bfloat16 weights is one) sets that thread's OpenMP count to torch's own.
 thread_local int step_omp_threads = 0;  // PolicyStepOmpThreads()
 
 class OneOmpThread {
@@ -55,25 +57,10 @@ class OneOmpThread {
     step_omp_threads = omp_get_max_threads();
   }
   ~OneOmpThread() {
-    if (prev_ != 1) omp_set_num_threads(prev_);
+    if (omp_get_max_threads() != prev_) omp_set_num_threads(prev_);
   }
   OneOmpThread(const OneOmpThread&) = delete;
   OneOmpThread& operator=(const OneOmpThread&) = delete;
-
- private:
-  int prev_;
-};
-
-// Torch's first parallel operation on a thread (making the bfloat16 weights is one) sets that
-// thread's OpenMP count to torch's own: a factory made on a caller's thread restores its setting.
-class KeepOmpThreads {
- public:
-  KeepOmpThreads() : prev_(omp_get_max_threads()) {}
-  ~KeepOmpThreads() {
-    if (omp_get_max_threads() != prev_) omp_set_num_threads(prev_);
-  }
-  KeepOmpThreads(const KeepOmpThreads&) = delete;
-  KeepOmpThreads& operator=(const KeepOmpThreads&) = delete;
 
  private:
   int prev_;
@@ -305,7 +292,7 @@ class Factory : public rollout::PolicyFactory {
   // The bfloat16 weights are made here, once, from the weights of the moment (a training's
   // validation makes a new factory each time), and only read by the policies on the workers.
   Factory(std::map<int, Net> nets, PolicyOptions opt) : nets_(std::move(nets)), opt_(opt) {
-    KeepOmpThreads keep;
+    OneOmpThread one;  // leaves the caller's OpenMP setting as it found it
     torch::InferenceMode im;
     for (auto& [k, n] : nets_) frozen_[k] = n->MakeBf16Weights();
   }
