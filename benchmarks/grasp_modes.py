@@ -14,8 +14,12 @@ expert = sys.argv[3] if len(sys.argv) > 3 else 'runs/main/expert.h5'
 for task in tasks:
     counts = {}
     for i in range(10):
-        out = subprocess.run(['build/benchmarks/policy_trace', model, expert, 'val', task, str(i), '--every', '1'],
-                             capture_output=True, text=True).stdout.splitlines()
+        cmd = ['build/benchmarks/policy_trace', model, expert, 'val', task, str(i), '--every', '1']
+        run = subprocess.run(cmd, capture_output=True, text=True)
+        if run.returncode != 0 or not run.stdout:
+            err = (run.stderr.strip().splitlines() or ['no output'])[-1]
+            sys.exit(f"grasp_modes.py: error: {' '.join(cmd)} failed (exit {run.returncode}): {err}")
+        out = run.stdout.splitlines()
         head = out[0]
         succ = ' success 1' in head
         rows = []
@@ -26,8 +30,10 @@ for task in tasks:
                 t = int(parts[0]); a = parts[1].split(); b = parts[2].split()
                 meas = float(b[0]); bz = float(b[3]); ez = float(a[2])
                 rows.append((t, meas, bz, ez))
-            except Exception:
+            except (ValueError, IndexError):  # a table line of another shape (a header, a note)
                 continue
+        if not rows:
+            sys.exit(f"grasp_modes.py: error: {' '.join(cmd)}: no step rows in its output (has its format changed?)")
         z0 = rows[0][2]
         held = [r for r in rows if 40 <= r[1] <= 60]
         lifted = [r for r in rows if r[2] > z0 + 30 and 40 <= r[1] <= 60]
