@@ -1,6 +1,6 @@
 // learning_bench: ms per training update of Play-LMP, Play-GCBC and BC at the default size on state
 // observations (the default batch, windows of kappa 48) with the policy's products in float32 and in
-// bfloat16 (config key bf16 1 and 2), the same network in Python (benchmarks/pg_models.py under
+// bfloat16 (config key bf16 1 and 2; for LMP also its plan nets, plan_bf16 1 and 2), the same network in Python (benchmarks/pg_models.py under
 // /usr/bin/python3, torch.optim.Adam) timed in the same run, and one policy step at batch 1.
 // Usage: learning_bench [--threads T] [--steps N] (--help).
 #include <unistd.h>
@@ -29,10 +29,11 @@ double Median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-NetSpec Spec(Method m, int bf16) {
+NetSpec Spec(Method m, int bf16, int plan_bf16 = 0) {
   NetSpec s;
   s.config = DefaultConfig(m);
   s.config.common().bf16 = bf16;
+  s.config.lmp.plan_bf16 = plan_bf16;
   const int F = FeatureDim(s.config.common());
   s.norm.mean.assign(F, 0.0f);
   s.norm.std.assign(F, 1.0f);
@@ -42,8 +43,8 @@ NetSpec Spec(Method m, int bf16) {
 
 // One update of the default config (MLP policy: policy_frames steps per window, recognition over
 // recog_frames frames) with random inputs of the batch's shapes.
-double CppStep(Method m, int steps, int kappa, int bf16) {
-  const NetSpec spec = Spec(m, bf16);
+double CppStep(Method m, int steps, int kappa, int bf16, int plan_bf16 = 0) {
+  const NetSpec spec = Spec(m, bf16, plan_bf16);
   const CommonConfig& c = spec.config.common();
   Net net(spec);
   Rng rng(1);
@@ -156,6 +157,14 @@ int main(int argc, char** argv) {
       const double cpp = CppStep(m, steps, kappa, bf16);
       std::printf("%-5s C++ %8.2f ms per update (bf16 %d%s; width %d)\n", MethodName(m), cpp, bf16,
                   bf16 == def ? ", the default" : "", DefaultConfig(m).common().policy_hidden);
+      std::fflush(stdout);
+    }
+    if (m != Method::kLmp) continue;
+    // LMP's plan recognition and proposal in bfloat16 too (config key plan_bf16), beside the
+    // default policy.
+    for (int pb : {1, 2}) {
+      const double cpp = CppStep(m, steps, kappa, def, pb);
+      std::printf("%-5s C++ %8.2f ms per update (bf16 %d, plan_bf16 %d)\n", MethodName(m), cpp, def, pb);
       std::fflush(stdout);
     }
   }

@@ -141,6 +141,7 @@ std::vector<Field> Fields(AnyConfig& c) {
     f.push_back({"encoder_hidden", &l.encoder_hidden, nullptr, 1, 8192});
     f.push_back({"prior_hidden", &l.prior_hidden, nullptr, 1, 8192});
     f.push_back({"prior_layers", &l.prior_layers, nullptr, 1, 8});
+    f.push_back({"plan_bf16", &l.plan_bf16, nullptr, 0, 2});
     f.push_back({"beta", nullptr, &l.beta, 0.0, 1.0});
     f.push_back({"prior_noise", nullptr, &l.prior_noise, 0.0, 10.0});
     f.push_back({"policy_goal", &l.policy_goal, nullptr, 0, 2});
@@ -266,6 +267,8 @@ void ValidateConfig(const AnyConfig& config, const std::string& where) {
       Fail(where, "key 'policy_goal': 1 drops the goal's proprioception, which goal_proprio 0 already drops (use 2)");
     if (c.lmp.plan_span > 0 && k.policy_frames == 0)
       Fail(where, "key 'plan_span': the policy trains on every step of the window (policy_frames 0); set policy_frames >= 1");
+    if (c.lmp.plan_bf16 > 0 && !c.lmp.encoder_mlp)
+      Fail(where, "key 'plan_bf16': bfloat16 plan nets need the MLP encoder (encoder_mlp 1); set plan_bf16 0 for the GRU encoder");
     if (c.lmp.recog_frames > k.kappa_low)
       Fail(where, "key 'recog_frames': " + std::to_string(c.lmp.recog_frames) + " is more than kappa_low " +
                       std::to_string(k.kappa_low));

@@ -262,6 +262,13 @@ struct LmpConfig : CommonConfig {
   int encoder_hidden = 256;
   int prior_hidden = 256;
   int prior_layers = 2;
+  // plan_bf16 = 1 (MLP recognition, encoder_mlp 1): the products of plan recognition and of the
+  // proposal after their input layers (hidden-to-hidden and output) run in bfloat16, as bf16 does
+  // for the policy (inputs and weights rounded, float32 weights, gradients and Adam moments; the
+  // plan's mean and log-variance leave in float32); 2: their input layers too. In training and at
+  // inference alike. The two nets are about a quarter of an LMP update's arithmetic beside a
+  // bfloat16 policy (learning_bench). 0 = float32 (the default: the same bytes as before).
+  int plan_bf16 = 0;
   double beta = 0.01;        // KL weight (< 1; see docs/learning.md)
   // The proposal's current-state input gets prior_noise times the policy's input noise in training
   // (0 = clean, the default): in closed loop the proposal reads states off the play data's paths.

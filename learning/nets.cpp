@@ -162,12 +162,23 @@ torch::Tensor NetImpl::Goal(const torch::Tensor& feat_last) {
   return feat_last.slice(-1, 0, c.image_embed);
 }
 
+namespace {
+// Layer i of an MLP of the plan nets (i = 0 its input layer): in bfloat16 from layer `from` on
+// (plan_bf16: 1 from the first hidden-to-hidden layer, 2 from the input layer; 0 = never).
+torch::Tensor PlanLinear(torch::nn::LinearImpl& l, const torch::Tensor& x, size_t i, int plan_bf16) {
+  const bool round = plan_bf16 > 0 && i + 1 >= static_cast<size_t>(3 - plan_bf16);
+  return round ? LinearBf16(x, Bf16(l.weight), Bf16(l.bias)) : l.forward(x);
+}
+}  // namespace
+
 void NetImpl::Recognize(const torch::Tensor& feats, torch::Tensor* mu, torch::Tensor* logvar) {
   const int H = spec_.config.lmp.encoder_hidden;
   if (recog_mlp) {
+    const int pb = spec_.config.lmp.plan_bf16;
     torch::Tensor x = feats.reshape({feats.size(0), -1});
-    for (size_t i = 0; i < recog_mlp->size(); ++i) x = torch::relu(recog_mlp[i]->as<torch::nn::Linear>()->forward(x));
-    const auto ml = recog_out(x).chunk(2, -1);
+    for (size_t i = 0; i < recog_mlp->size(); ++i)
+      x = torch::relu(PlanLinear(*recog_mlp[i]->as<torch::nn::Linear>(), x, i, pb));
+    const auto ml = PlanLinear(*recog_out, x, recog_mlp->size(), pb).to(torch::kFloat32).chunk(2, -1);
     *mu = ml[0];
     *logvar = ml[1];
     return;
@@ -184,11 +195,12 @@ void NetImpl::Recognize(const torch::Tensor& feats, torch::Tensor* mu, torch::Te
 void NetImpl::Propose(const torch::Tensor& feat0, const torch::Tensor& goal, torch::Tensor* mu, torch::Tensor* logvar) {
   torch::Tensor x = torch::cat({feat0, goal}, -1);
   const size_t n = prior->size();
+  const int pb = spec_.config.lmp.plan_bf16;
   for (size_t i = 0; i < n; ++i) {
-    x = prior[i]->as<torch::nn::Linear>()->forward(x);
+    x = PlanLinear(*prior[i]->as<torch::nn::Linear>(), x, i, pb);
     if (i + 1 < n) x = torch::relu(x);
   }
-  const auto ml = x.chunk(2, -1);
+  const auto ml = x.to(torch::kFloat32).chunk(2, -1);
   *mu = ml[0];
   *logvar = ml[1];
 }

@@ -807,6 +807,59 @@ TEST_CASE("bf16: the policy's hidden (1) and output (2) products in bfloat16; gc
   CHECK_THROWS_WITH(ParseConfig(Method::kGcbc, R"({"bf16": 3})", "c.json"), Catch::Contains("'bf16'"));
 }
 
+TEST_CASE("plan_bf16 (lmp): plan recognition and the proposal in bfloat16 after their input layers (1) or throughout (2); 0 is the default's bytes") {
+  const std::string off = ModelBytes("pb_off", Method::kLmp, "");
+  CHECK(off == ModelBytes("pb_zero", Method::kLmp, ", \"plan_bf16\": 0"));
+  const std::string on = ModelBytes("pb_on", Method::kLmp, ", \"plan_bf16\": 1");
+  CHECK(on != off);
+  CHECK(on == ModelBytes("pb_on_again", Method::kLmp, ", \"plan_bf16\": 1"));
+  // The same weights at each level: the plan's mean and log-variance leave in float32, differ
+  // between levels only by bfloat16's rounding, and the policy itself is not touched.
+  Data& d = Shared();
+  const Run r = TrainTiny(d.dir.path, "pb_lmp", Method::kLmp, d.play, 20, 1, ObsKind::kState, {}, "\"plan_bf16\": 1");
+  Net net = LoadNet(r.dir);
+  CHECK(net->spec().config.lmp.plan_bf16 == 1);
+  torch::NoGradGuard ng;
+  const int fd = net->spec().feat_dim(), gd = net->spec().goal_dim(), R = net->spec().config.lmp.recog_frames;
+  const torch::Tensor frames = torch::linspace(-2.0, 2.0, R * fd).view({1, R, fd});
+  const torch::Tensor s0 = torch::linspace(-1.0, 1.0, fd).view({1, fd}), g = torch::linspace(1.5, -1.5, gd).view({1, gd});
+  const int P = net->spec().policy_in();
+  const torch::Tensor in = torch::linspace(-2.0, 2.0, P).view({1, 1, P});
+  struct Out { torch::Tensor rm, rl, pm, pl, pol; };
+  auto outputs = [&](int level) {
+    NetSpec spec = net->spec();
+    spec.config.lmp.plan_bf16 = level;
+    Net n(spec);
+    auto src = net->NamedTensors(), dst = n->NamedTensors();
+    REQUIRE(src.size() == dst.size());
+    for (size_t i = 0; i < src.size(); ++i) dst[i].second.copy_(src[i].second);
+    Out o;
+    n->Recognize(frames, &o.rm, &o.rl);
+    n->Propose(s0, g, &o.pm, &o.pl);
+    o.pol = n->Policy(in, torch::Tensor(), nullptr).means.clone();
+    return o;
+  };
+  const Out a = outputs(0), b = outputs(1), c = outputs(2);
+  for (const Out* o : {&a, &b, &c})
+    for (const torch::Tensor* t : {&o->rm, &o->rl, &o->pm, &o->pl}) CHECK(t->scalar_type() == torch::kFloat32);
+  CHECK(!torch::equal(a.rm, b.rm));
+  CHECK(!torch::equal(b.rm, c.rm));
+  CHECK(!torch::equal(a.pm, b.pm));
+  CHECK(!(torch::equal(b.pm, c.pm) && torch::equal(b.pl, c.pl)));
+  CHECK(torch::allclose(a.rm, c.rm, 0.0, 0.05));
+  CHECK(torch::allclose(a.pm, c.pm, 0.0, 0.05));
+  CHECK(torch::equal(a.pol, c.pol));
+  // Level 1 is the trained model's own arithmetic.
+  torch::Tensor mu, lv;
+  net->Propose(s0, g, &mu, &lv);
+  CHECK(torch::equal(mu, b.pm));
+  // Only for the MLP encoder.
+  CHECK_THROWS_WITH(ParseConfig(Method::kLmp, R"({"plan_bf16": 1, "encoder_mlp": 0})", "c.json"),
+                    "c.json: key 'plan_bf16': bfloat16 plan nets need the MLP encoder (encoder_mlp 1); set plan_bf16 0 "
+                    "for the GRU encoder");
+  CHECK_THROWS_WITH(ParseConfig(Method::kLmp, R"({"plan_bf16": 3})", "c.json"), Catch::Contains("'plan_bf16'"));
+}
+
 TEST_CASE("policy_goal (lmp): the policy reads the whole goal (2), the goal without the arm (1) or none (0); the proposal always the whole goal") {
   torch::NoGradGuard ng;
   std::vector<float> s(kStateDim, 0.1f), g(kStateDim, -0.2f);
