@@ -1,7 +1,8 @@
 // learning_bench: ms per training update of Play-LMP, Play-GCBC and BC at the default size on state
 // observations (the default batch, windows of kappa 48) with the policy's products in float32 and in
-// bfloat16 (config key bf16 1 and 2; for LMP also its plan nets, plan_bf16 1 and 2), the same network in Python (benchmarks/pg_models.py under
-// /usr/bin/python3, torch.optim.Adam) timed in the same run, and one policy step at batch 1.
+// bfloat16 (config key bf16 1 and 2; for LMP also its plan nets, plan_bf16 1 and 2), the same
+// network in Python (benchmarks/pg_models.py under /usr/bin/python3, torch.optim.Adam) timed in the
+// same run, and one policy step at batch 1.
 // Usage: learning_bench [--threads T] [--steps N] (--help).
 #include <unistd.h>
 

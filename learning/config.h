@@ -266,8 +266,9 @@ struct LmpConfig : CommonConfig {
   // proposal after their input layers (hidden-to-hidden and output) run in bfloat16, as bf16 does
   // for the policy (inputs and weights rounded, float32 weights, gradients and Adam moments; the
   // plan's mean and log-variance leave in float32); 2: their input layers too. In training and at
-  // inference alike. The two nets are about a quarter of an LMP update's arithmetic beside a
-  // bfloat16 policy (learning_bench). 0 = float32 (the default: the same bytes as before).
+  // inference alike. By a count of multiply-adds the two nets are about a quarter of an LMP
+  // update beside the bfloat16 policy; the speed-up is not measured yet (docs/learning.md,
+  // nineteenth session). 0 = float32 (the default: the same bytes as before).
   int plan_bf16 = 0;
   double beta = 0.01;        // KL weight (< 1; see docs/learning.md)
   // The proposal's current-state input gets prior_noise times the policy's input noise in training

@@ -163,8 +163,8 @@ torch::Tensor NetImpl::Goal(const torch::Tensor& feat_last) {
 }
 
 namespace {
-// Layer i of an MLP of the plan nets (i = 0 its input layer): in bfloat16 from layer `from` on
-// (plan_bf16: 1 from the first hidden-to-hidden layer, 2 from the input layer; 0 = never).
+// Layer i of one of the plan nets (i = 0 its input layer, the last its output layer), in bfloat16
+// as plan_bf16 says: 1 = every layer after the input layer, 2 = every layer, 0 = none.
 torch::Tensor PlanLinear(torch::nn::LinearImpl& l, const torch::Tensor& x, size_t i, int plan_bf16) {
   const bool round = plan_bf16 > 0 && i + 1 >= static_cast<size_t>(3 - plan_bf16);
   return round ? LinearBf16(x, Bf16(l.weight), Bf16(l.bias)) : l.forward(x);
