@@ -21,6 +21,12 @@ function(pg_test name)
   catch_discover_tests(${name} TEST_PREFIX "${name}: ")
 endfunction()
 
+# catch_discover_tests registers each test case by its name, and a ';' in a name splits it into
+# two CMake list items: ctest then runs the binary with a filter that matches nothing, which
+# Catch2 v2 reports as a pass. Twenty test cases never ran that way; this test keeps ';' out.
+add_test(NAME test_case_names_have_no_semicolon
+  COMMAND sh -c "! grep -rn --include=*.cpp 'TEST_CASE(\"[^\"]*;' '${CMAKE_CURRENT_SOURCE_DIR}'")
+
 pg_test(test_scene scene/load_model_test.cpp)
 pg_test(test_physics physics/state_test.cpp physics/determinism_test.cpp physics/sanity_test.cpp physics/finger_range_test.cpp)
 target_link_libraries(test_physics PRIVATE pg_tasks)

@@ -111,7 +111,7 @@ TEST_CASE("dataset write -> read round trip is bit-exact", "[dataset][dataset]")
   CHECK_THROWS_AS(reader.Read("demo_3"), Error);
 }
 
-TEST_CASE("labels (corrective play) round trip beside the actions; a file without them reads none", "[dataset][dataset]") {
+TEST_CASE("labels (corrective play) round trip beside the actions - a file without them reads none", "[dataset][dataset]") {
   test::TempDir dir;
   const std::string path = (dir.path / "labels.h5").string();
   dataset::Episode a = test::SyntheticEpisode("demo_0", 12, 4, 5);

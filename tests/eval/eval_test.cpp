@@ -306,7 +306,7 @@ TEST_CASE("eval::Validate names the option that is out of range", "[eval][option
 #include "eval/instances.h"
 #include "rollout/env.h"
 
-TEST_CASE("eval: an instance holds its demo's learner states; the goal carries them only with plan_from_demo", "[eval][protocol]") {
+TEST_CASE("eval: an instance holds its demo's learner states - the goal carries them only with plan_from_demo", "[eval][protocol]") {
   const robot::Controller c(test::ShippedModel());
   const std::vector<eval::TaskInstance> insts = eval::LoadInstances(Experts(), "test", c);
   REQUIRE(insts.size() == 18);

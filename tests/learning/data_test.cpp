@@ -329,7 +329,7 @@ TEST_CASE("Object swaps: only objects that hold still over the window and its ma
   CHECK(DrawObjectSwap(eps, index, Window{0, 0, 10}, c, rng).empty());
 }
 
-TEST_CASE("Label gain: the pose label's offset from the pose is magnified, the fingers as recorded; 1 changes nothing") {
+TEST_CASE("Label gain: the pose label's offset from the pose is magnified, the fingers as recorded - 1 changes nothing") {
   test::TempDir dir;
   const std::string play = (dir.path / "play.h5").string();
   test::WriteTinyPlay(play, 2, 30);

@@ -191,14 +191,14 @@ TEST_CASE("ema: training is unchanged, the saved weights are the average") {
   CHECK_NOTHROW(LoadNet(avg));
 }
 
-TEST_CASE("rest_goal_keep: redraws play windows whose goal finds the arm moving; BC is untouched") {
+TEST_CASE("rest_goal_keep: redraws play windows whose goal finds the arm moving - BC is untouched") {
   const std::string off = ModelBytes("rest_off", Method::kGcbc, "");
   CHECK(off != ModelBytes("rest_on", Method::kGcbc, ", \"rest_goal_keep\": 0.1"));
   CHECK(off == ModelBytes("rest_one", Method::kGcbc, ", \"rest_goal_keep\": 1.0"));
   CHECK(ModelBytes("rest_bc_off", Method::kBc, "") == ModelBytes("rest_bc_on", Method::kBc, ", \"rest_goal_keep\": 0.1"));
 }
 
-TEST_CASE("approach_keep: 1 is the default's bytes, below 1 other weights; a band with approach_hi below approach_lo is refused") {
+TEST_CASE("approach_keep: 1 is the default's bytes, below 1 other weights - a band with approach_hi below approach_lo is refused") {
   const std::string off = ModelBytes("approach_off", Method::kGcbc, "");
   CHECK(off == ModelBytes("approach_one", Method::kGcbc, ", \"approach_keep\": 1.0"));
   CHECK(off != ModelBytes("approach_on", Method::kGcbc, ", \"approach_keep\": 0.2"));
@@ -208,7 +208,7 @@ TEST_CASE("approach_keep: 1 is the default's bytes, below 1 other weights; a ban
   CHECK_THROWS_WITH(ValidateConfig(c, "my.json"), Catch::StartsWith("my.json: key 'approach_hi'"));
 }
 
-TEST_CASE("plan_span: LMP's policy steps from the window's first N; N >= kappa_high - 1 is the default's bytes") {
+TEST_CASE("plan_span: LMP's policy steps from the window's first N - N >= kappa_high - 1 is the default's bytes") {
   // The tiny config's windows are kappa in [8, 16]: a span of 15 or more caps nothing.
   const std::string off = ModelBytes("span_off", Method::kLmp, "");
   CHECK(off == ModelBytes("span_wide", Method::kLmp, ", \"plan_span\": 15"));
@@ -246,7 +246,7 @@ TEST_CASE("prior_share: a share of LMP's samples acts on the proposal's plan, an
   CHECK_THROWS_WITH(ParseConfig(Method::kGcbc, R"({"prior_share": 0.5})", "c.json"), Catch::Contains("prior_share"));
 }
 
-TEST_CASE("relative_observed: relative labels are offsets from the noised pose the policy reads; off, from the recorded one") {
+TEST_CASE("relative_observed: relative labels are offsets from the noised pose the policy reads - off, from the recorded one") {
   const TrainData td = LoadTrainData(Shared().play, Method::kGcbc, ObsKind::kState);
   auto spec_with = [&](int observed) {
     NetSpec spec;
@@ -304,14 +304,14 @@ TEST_CASE("relative_observed: relative labels are offsets from the noised pose t
                           ", \"relative_pos\": 0.12, \"state_noise\": 0.1, \"relative_observed\": 1"));
 }
 
-TEST_CASE("prior_noise (lmp): the proposal's noised state changes the weights; 0 changes nothing") {
+TEST_CASE("prior_noise (lmp): the proposal's noised state changes the weights - 0 changes nothing") {
   const std::string noise = ", \"state_noise\": 0.1";  // the tiny config has none
   const std::string off = ModelBytes("prior_noise_off", Method::kLmp, noise);
   CHECK(off == ModelBytes("prior_noise_zero", Method::kLmp, noise + ", \"prior_noise\": 0.0"));
   CHECK(off != ModelBytes("prior_noise_on", Method::kLmp, noise + ", \"prior_noise\": 1.0"));
 }
 
-TEST_CASE("noise_prob 1 is the default's bytes; noise_prob 0.5 and rot_features 3 train other weights") {
+TEST_CASE("noise_prob 1 is the default's bytes - noise_prob 0.5 and rot_features 3 train other weights") {
   const std::string noise = ", \"state_noise\": 0.1";
   const std::string off = ModelBytes("np_off", Method::kGcbc, noise);
   CHECK(off == ModelBytes("np_one", Method::kGcbc, noise + ", \"noise_prob\": 1.0"));
@@ -319,7 +319,7 @@ TEST_CASE("noise_prob 1 is the default's bytes; noise_prob 0.5 and rot_features 
   CHECK(off != ModelBytes("rf3", Method::kGcbc, noise + ", \"rot_features\": 3"));
 }
 
-TEST_CASE("object_swap changes what play trains on (gcbc, lmp); 0 changes nothing; BC is untouched") {
+TEST_CASE("object_swap changes what play trains on (gcbc, lmp) - 0 changes nothing - BC is untouched") {
   const std::string off = ModelBytes("swap_off", Method::kGcbc, "");
   CHECK(off != ModelBytes("swap_on", Method::kGcbc, ", \"object_swap\": 1.0"));
   CHECK(off == ModelBytes("swap_zero", Method::kGcbc, ", \"object_swap\": 0.0"));
@@ -327,7 +327,7 @@ TEST_CASE("object_swap changes what play trains on (gcbc, lmp); 0 changes nothin
   CHECK(ModelBytes("swap_bc_off", Method::kBc, "") == ModelBytes("swap_bc_on", Method::kBc, ", \"object_swap\": 1.0"));
 }
 
-TEST_CASE("weight_decay changes the weights of every method; 0 changes nothing") {
+TEST_CASE("weight_decay changes the weights of every method - 0 changes nothing") {
   Data& d = Shared();
   const std::string off = ModelBytes("wd_off", Method::kGcbc, "");
   CHECK(off != ModelBytes("wd_on", Method::kGcbc, ", \"weight_decay\": 0.5"));
@@ -401,7 +401,7 @@ TEST_CASE("Trained models act as rollout::Policy objects: seeded, bounded, repla
   CHECK_THROWS_AS(LoadPolicies(lmp.dir)->Make()->Reset(rollout::Goal(), 1), Error);
 }
 
-TEST_CASE("vel_frames: the policy reads how the arm moved over the last steps; without it only the state counts") {
+TEST_CASE("vel_frames: the policy reads how the arm moved over the last steps - without it only the state counts") {
   Data& d = Shared();
   PolicyOptions det;
   det.plan_mean = det.action_mode = true;
@@ -433,7 +433,7 @@ TEST_CASE("vel_frames: the policy reads how the arm moved over the last steps; w
   }
 }
 
-TEST_CASE("plan_from_demo: Play-LMP's plan is recognised from the goal's demo states and kept; off, they are ignored") {
+TEST_CASE("plan_from_demo: Play-LMP's plan is recognised from the goal's demo states and kept - off, they are ignored") {
   Data& d = Shared();
   const Run lmp = TrainTiny(d.dir.path, "demo_plan_lmp", Method::kLmp, d.play, 30);
   const rollout::Goal goal = TinyGoal();
@@ -560,7 +560,7 @@ TEST_CASE("action_smooth, finger_mode, max_target_m, target_gain and action_samp
   CHECK(many < one / 4);
 }
 
-TEST_CASE("target_gain and target_gain_rot in a model's config scale its drawn pose targets; pg-eval's option overrides the position's") {
+TEST_CASE("target_gain and target_gain_rot in a model's config scale its drawn pose targets - pg-eval's option overrides the position's") {
   Data& d = Shared();
   const std::string keys = "\"max_target_m\": 0.0";
   const Run plain = TrainTiny(d.dir.path, "gain_plain", Method::kGcbc, d.play, 20, 1, ObsKind::kState, {}, keys);
@@ -693,7 +693,7 @@ TEST_CASE("Python (Debian python3-torch) computes the same action distribution a
   }
 }
 
-TEST_CASE("fourier: the policy reads 2F sin/cos features of a fixed N(0, scale^2) projection; off, the default's bytes") {
+TEST_CASE("fourier: the policy reads 2F sin/cos features of a fixed N(0, scale^2) projection - off, the default's bytes") {
   const std::string off = ModelBytes("ff_off", Method::kGcbc, "");
   CHECK(off == ModelBytes("ff_zero", Method::kGcbc, ", \"fourier\": 0, \"fourier_scale\": 5.0"));
   CHECK(off != ModelBytes("ff_on", Method::kGcbc, ", \"fourier\": 32"));
@@ -731,12 +731,15 @@ TEST_CASE("fourier: the policy reads 2F sin/cos features of a fixed N(0, scale^2
   CHECK_THROWS_WITH(ValidateConfig(c, "my.json"), Catch::Contains("'fourier'"));
 }
 
-TEST_CASE("bf16: the policy's hidden (1) and output (2) products in bfloat16; gcbc's and bc's default 2, lmp's 0; same seed, same bytes") {
-  // LMP's default is float32: an explicit 0 gives its bytes, bfloat16 others, the same on a rerun.
-  const std::string off = ModelBytes("bf_off", Method::kLmp, "");
-  CHECK(off == ModelBytes("bf_zero", Method::kLmp, ", \"bf16\": 0"));
+TEST_CASE("bf16: the policy's hidden (1) and output (2) products in bfloat16 - lmp's, gcbc's and bc's default 2 - same seed, same bytes") {
+  // LMP's default is level 2 (since the seventeenth session): an explicit 2 gives its bytes,
+  // float32 others, the same on a rerun.
+  const std::string def = ModelBytes("bf_def", Method::kLmp, "");
   const std::string on = ModelBytes("bf_on", Method::kLmp, ", \"bf16\": 2");
+  CHECK(def == on);
+  const std::string off = ModelBytes("bf_zero", Method::kLmp, ", \"bf16\": 0");
   CHECK(on != off);
+  CHECK(off == ModelBytes("bf_zero_again", Method::kLmp, ", \"bf16\": 0"));
   CHECK(on == ModelBytes("bf_on_again", Method::kLmp, ", \"bf16\": 2"));
   // GCBC's default is level 2.
   const std::string gcbc = ModelBytes("bf_gcbc", Method::kGcbc, "");
@@ -807,7 +810,7 @@ TEST_CASE("bf16: the policy's hidden (1) and output (2) products in bfloat16; gc
   CHECK_THROWS_WITH(ParseConfig(Method::kGcbc, R"({"bf16": 3})", "c.json"), Catch::Contains("'bf16'"));
 }
 
-TEST_CASE("plan_bf16 (lmp): plan recognition and the proposal in bfloat16 after their input layers (1) or throughout (2); 0 is the default's bytes") {
+TEST_CASE("plan_bf16 (lmp): plan recognition and the proposal in bfloat16 after their input layers (1) or throughout (2) - 0 is the default's bytes") {
   const std::string off = ModelBytes("pb_off", Method::kLmp, "");
   CHECK(off == ModelBytes("pb_zero", Method::kLmp, ", \"plan_bf16\": 0"));
   const std::string on = ModelBytes("pb_on", Method::kLmp, ", \"plan_bf16\": 1");
@@ -860,7 +863,7 @@ TEST_CASE("plan_bf16 (lmp): plan recognition and the proposal in bfloat16 after 
   CHECK_THROWS_WITH(ParseConfig(Method::kLmp, R"({"plan_bf16": 3})", "c.json"), Catch::Contains("'plan_bf16'"));
 }
 
-TEST_CASE("policy_goal (lmp): the policy reads the whole goal (2), the goal without the arm (1) or none (0); the proposal always the whole goal") {
+TEST_CASE("policy_goal (lmp): the policy reads the whole goal (2), the goal without the arm (1) or none (0) - the proposal always the whole goal") {
   torch::NoGradGuard ng;
   std::vector<float> s(kStateDim, 0.1f), g(kStateDim, -0.2f);
   s[19] = 1.0f;
@@ -1285,7 +1288,7 @@ TEST_CASE("gain_near_m: a model whose labels were magnified near the block execu
   CHECK(partial == static_cast<int>(g.size()));
 }
 
-TEST_CASE("noise_cond: the level scales each sample's input noise and is the policy's input; off, the default's bytes") {
+TEST_CASE("noise_cond: the level scales each sample's input noise and is the policy's input - off, the default's bytes") {
   Data& d = Shared();
   const std::string noise = ", \"state_noise\": 0.1";
   const std::string off = ModelBytes("nc_off", Method::kGcbc, noise);

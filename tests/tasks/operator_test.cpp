@@ -125,7 +125,7 @@ TEST_CASE("operator: rest_seconds ends every behaviour with the arm held still",
   }
 }
 
-TEST_CASE("operator: rare_boost chooses the rarer states' behaviours more often; 1 changes nothing", "[tasks][operator]") {
+TEST_CASE("operator: rare_boost chooses the rarer states' behaviours more often - 1 changes nothing", "[tasks][operator]") {
   robot::Controller c(test::ShippedModel());
   Rng start_rng(6);
   // The initial scene: a flat block on the desk, so that stand_up is one of the choices.
