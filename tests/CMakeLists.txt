@@ -18,14 +18,13 @@ function(pg_test name)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE ${PG_TEST_DEFS})
   add_dependencies(${name} pg-sim pg-collect)
-  catch_discover_tests(${name} TEST_PREFIX "${name}: ")
+  catch_discover_tests(${name} TEST_PREFIX "${name}: " EXTRA_ARGS ${PG_CATCH_ARGS})
 endfunction()
 
-# catch_discover_tests registers each test case by its name, and a ';' in a name splits it into
-# two CMake list items: ctest then runs the binary with a filter that matches nothing, which
-# Catch2 v2 reports as a pass. Twenty test cases never ran that way; this test keeps ';' out.
-add_test(NAME test_case_names_have_no_semicolon
-  COMMAND sh -c "! grep -rn --include=*.cpp 'TEST_CASE(\"[^\"]*;' '${CMAKE_CURRENT_SOURCE_DIR}'")
+# Every test case runs as its own ctest, its name as the filter; a name that does not reach the
+# binary intact (a ';' splits it into two CMake list items) matches nothing, which Catch2 v2
+# reports as a pass. --warn NoTests makes that a failure. Twenty test cases never ran that way.
+set(PG_CATCH_ARGS --warn NoTests)
 
 pg_test(test_scene scene/load_model_test.cpp)
 pg_test(test_physics physics/state_test.cpp physics/determinism_test.cpp physics/sanity_test.cpp physics/finger_range_test.cpp)

@@ -7,7 +7,7 @@ target_compile_definitions(test_learning PRIVATE ${PG_TEST_DEFS} PG_TRAIN_EXE="$
 target_precompile_headers(test_learning PRIVATE <torch/torch.h>)
 add_dependencies(test_learning pg-train)
 # Passive OpenMP waiting (see apps/pg_train.cpp): spinning threads crawl on a shared machine.
-catch_discover_tests(test_learning TEST_PREFIX "test_learning: " PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
+catch_discover_tests(test_learning TEST_PREFIX "test_learning: " EXTRA_ARGS ${PG_CATCH_ARGS} PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
 
 # Issue 16: the learning and evaluation apps as processes on hostile input (no torch in the test
 # itself: it only runs the apps).
@@ -17,7 +17,7 @@ target_include_directories(test_learning_hardening PRIVATE ${CMAKE_CURRENT_SOURC
 target_compile_definitions(test_learning_hardening PRIVATE ${PG_TEST_DEFS} PG_TRAIN_EXE="$<TARGET_FILE:pg-train>"
   PG_EVAL_EXE="$<TARGET_FILE:pg-eval>" PG_ROBUSTNESS_EXE="$<TARGET_FILE:pg-robustness>" PG_PLOT_EXE="$<TARGET_FILE:pg-plot>")
 add_dependencies(test_learning_hardening pg-train pg-eval pg-robustness pg-plot)
-catch_discover_tests(test_learning_hardening TEST_PREFIX "test_learning_hardening: "
+catch_discover_tests(test_learning_hardening TEST_PREFIX "test_learning_hardening: " EXTRA_ARGS ${PG_CATCH_ARGS}
   PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
 
 # scripts/main_job.sh: settings markers and signal handling (no experiment is run).

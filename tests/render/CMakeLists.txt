@@ -19,4 +19,4 @@ target_include_directories(test_render PRIVATE ${OpenCV_INCLUDE_DIRS})
 # The cross-process determinism test runs pg-render-frame.
 add_dependencies(test_render pg-render-frame)
 target_compile_definitions(test_render PRIVATE PG_RENDER_FRAME_EXE="$<TARGET_FILE:pg-render-frame>")
-catch_discover_tests(test_render TEST_PREFIX "test_render: ")
+catch_discover_tests(test_render TEST_PREFIX "test_render: " EXTRA_ARGS ${PG_CATCH_ARGS})
